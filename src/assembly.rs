@@ -1,0 +1,249 @@
+//! DOF map with constrained DOFs eliminated, and the sparse global M, K, C of the bridge.
+//!
+//! One symmetric sparsity pattern (both triangles, compressed columns) is built once from the
+//! element connectivity; M, K and C are value arrays over that same pattern, so any combination
+//! `K + a0 M + a1 C` is a plain loop over three arrays. The assembler knows no physics beyond
+//! calling `element`.
+
+use crate::element;
+use crate::mesh::Mesh;
+
+/// Global equation number of each nodal DOF (deflection, rotation); `None` where a support
+/// removes it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DofMap {
+    pub node_dofs: Vec<[Option<usize>; 2]>,
+    pub count: usize,
+}
+
+impl DofMap {
+    pub fn new(mesh: &Mesh) -> DofMap {
+        let mut fixed = vec![[false; 2]; mesh.nodes.len()];
+        for &(node, s) in &mesh.supports {
+            let c = s.constrains();
+            fixed[node][0] |= c[0];
+            fixed[node][1] |= c[1];
+        }
+        let mut count = 0;
+        let node_dofs = fixed
+            .iter()
+            .map(|f| {
+                let mut d = [None; 2];
+                for k in 0..2 {
+                    if !f[k] {
+                        d[k] = Some(count);
+                        count += 1;
+                    }
+                }
+                d
+            })
+            .collect();
+        DofMap { node_dofs, count }
+    }
+
+    /// Equation numbers of the 4 element DOFs [w₀, θ₀, w₁, θ₁].
+    pub fn element(&self, e: usize) -> [Option<usize>; 4] {
+        let a = self.node_dofs[e];
+        let b = self.node_dofs[e + 1];
+        [a[0], a[1], b[0], b[1]]
+    }
+
+    /// Element nodal values gathered from a global vector (zero on constrained DOFs).
+    pub fn gather(&self, e: usize, global: &[f64]) -> [f64; 4] {
+        self.element(e).map(|d| d.map_or(0.0, |i| global[i]))
+    }
+}
+
+/// The assembled bridge: DOF map, one pattern, and the values of M, K and C on it.
+#[derive(Debug, Clone)]
+pub struct BridgeSystem {
+    pub dofs: DofMap,
+    /// compressed-column pattern, both triangles: column j holds rows `row_idx[col_ptr[j]..col_ptr[j+1]]`
+    pub col_ptr: Vec<usize>,
+    pub row_idx: Vec<usize>,
+    pub m: Vec<f64>,
+    pub k: Vec<f64>,
+    pub c: Vec<f64>,
+}
+
+impl BridgeSystem {
+    /// Assemble consistent M, stiffness K (plus support springs) and viscous C = ∫ c NᵀN dx.
+    pub fn assemble(mesh: &Mesh) -> BridgeSystem {
+        let dofs = DofMap::new(mesh);
+        let (col_ptr, row_idx) = pattern(mesh, &dofs);
+        let nnz = row_idx.len();
+        let mut sys = BridgeSystem {
+            dofs,
+            col_ptr,
+            row_idx,
+            m: vec![0.0; nnz],
+            k: vec![0.0; nnz],
+            c: vec![0.0; nnz],
+        };
+        for e in 0..mesh.element_count() {
+            let h = mesh.element_length(e);
+            let sec = mesh.sections[e];
+            let ke = element::stiffness(sec.ei, h);
+            let me = element::consistent(sec.mass, h);
+            let ce = element::consistent(sec.damping, h);
+            let map = sys.dofs.element(e);
+            for (a, ra) in map.iter().enumerate() {
+                for (b, cb) in map.iter().enumerate() {
+                    if let (Some(r), Some(c)) = (ra, cb) {
+                        let p = sys.position(*r, *c);
+                        sys.k[p] += ke[a][b];
+                        sys.m[p] += me[a][b];
+                        sys.c[p] += ce[a][b];
+                    }
+                }
+            }
+        }
+        for &(node, s) in &mesh.supports {
+            for (k, spring) in s.springs().iter().enumerate() {
+                if let Some(d) = sys.dofs.node_dofs[node][k] {
+                    let p = sys.position(d, d);
+                    sys.k[p] += spring;
+                }
+            }
+        }
+        sys
+    }
+
+    pub fn size(&self) -> usize {
+        self.dofs.count
+    }
+
+    /// Index into the value arrays of entry (row, col); the entry must be in the pattern.
+    pub fn position(&self, row: usize, col: usize) -> usize {
+        let rows = &self.row_idx[self.col_ptr[col]..self.col_ptr[col + 1]];
+        self.col_ptr[col]
+            + rows
+                .binary_search(&row)
+                .expect("entry outside the assembled pattern")
+    }
+
+    /// `out = A x` for a value array `a` over the pattern; allocates nothing.
+    pub fn matvec(&self, a: &[f64], x: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        for (j, &xj) in x.iter().enumerate() {
+            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                out[self.row_idx[p]] += a[p] * xj;
+            }
+        }
+    }
+
+    /// Values of `Σ wᵢ Aᵢ` over the pattern, e.g. `combine(&[(1.0, &k), (a0, &m)])`.
+    pub fn combine(&self, terms: &[(f64, &[f64])]) -> Vec<f64> {
+        let mut out = vec![0.0; self.row_idx.len()];
+        for (w, a) in terms {
+            for (o, v) in out.iter_mut().zip(a.iter()) {
+                *o += w * v;
+            }
+        }
+        out
+    }
+
+    /// Entry (row, col) of a value array, zero outside the pattern.
+    pub fn entry(&self, a: &[f64], row: usize, col: usize) -> f64 {
+        let rows = &self.row_idx[self.col_ptr[col]..self.col_ptr[col + 1]];
+        rows.binary_search(&row)
+            .map_or(0.0, |i| a[self.col_ptr[col] + i])
+    }
+
+    /// Add Rayleigh damping α M + β K to C.
+    pub fn add_rayleigh(&mut self, alpha: f64, beta: f64) {
+        for p in 0..self.c.len() {
+            self.c[p] += alpha * self.m[p] + beta * self.k[p];
+        }
+    }
+}
+
+/// The symmetric pattern from the element connectivity and the support-spring diagonals, built
+/// with sprs' triplet assembly (duplicates merged).
+fn pattern(mesh: &Mesh, dofs: &DofMap) -> (Vec<usize>, Vec<usize>) {
+    let n = dofs.count;
+    let mut tri = sprs::TriMat::<f64>::new((n, n));
+    for e in 0..mesh.element_count() {
+        let map = dofs.element(e);
+        for r in map.iter().flatten() {
+            for c in map.iter().flatten() {
+                tri.add_triplet(*r, *c, 1.0);
+            }
+        }
+    }
+    for i in 0..n {
+        tri.add_triplet(i, i, 1.0);
+    }
+    let csc: sprs::CsMat<f64> = tri.to_csc();
+    let col_ptr = csc.indptr().raw_storage().to_vec();
+    let row_idx = csc.indices().to_vec();
+    (col_ptr, row_idx)
+}
+
+impl BridgeSystem {
+    /// xᵀKx summed element by element as ∫EI(w'')² plus support springs, without the
+    /// cancellation of a sparse product (its round-off grows like (L/h)⁴ on fine meshes).
+    pub fn stiffness_form(&self, mesh: &Mesh, x: &[f64]) -> f64 {
+        let mut sum = 0.0;
+        for e in 0..mesh.element_count() {
+            let u = self.dofs.gather(e, x);
+            sum += element::bending_form(mesh.sections[e].ei, mesh.element_length(e), &u);
+        }
+        for &(node, s) in &mesh.supports {
+            for (k, spring) in s.springs().iter().enumerate() {
+                if let Some(d) = self.dofs.node_dofs[node][k] {
+                    sum += spring * x[d] * x[d];
+                }
+            }
+        }
+        sum
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Section;
+    use crate::support::Support;
+
+    fn beam(supports: [Support; 2], n: usize) -> Mesh {
+        let sec = Section {
+            ei: 2.0e9,
+            mass: 500.0,
+            damping: 10.0,
+        };
+        Mesh::uniform(&[12.0], &supports, sec, n)
+    }
+
+    #[test]
+    fn dof_map_eliminates_constrained_dofs() {
+        let m = beam([Support::Fixed, Support::Pinned], 3);
+        let d = DofMap::new(&m);
+        assert_eq!(d.count, 8 - 3);
+        assert_eq!(d.node_dofs[0], [None, None]);
+        assert_eq!(d.node_dofs[1], [Some(0), Some(1)]);
+        assert_eq!(d.node_dofs[3], [None, Some(4)]);
+    }
+
+    #[test]
+    fn matrices_are_symmetric_and_total_mass_is_exact() {
+        let mesh = beam([Support::Free, Support::Free], 7);
+        let s = BridgeSystem::assemble(&mesh);
+        let n = s.size();
+        for a in [&s.m, &s.k, &s.c] {
+            for i in 0..n {
+                for j in 0..n {
+                    assert_eq!(s.entry(a, i, j), s.entry(a, j, i));
+                }
+            }
+        }
+        // A rigid translation w = 1, θ = 0: 1ᵀ M 1 = total mass, K 1 = 0.
+        let ones: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 } else { 0.0 }).collect();
+        let mut out = vec![0.0; n];
+        s.matvec(&s.m, &ones, &mut out);
+        let total: f64 = out.iter().zip(&ones).map(|(a, b)| a * b).sum();
+        assert!((total - 500.0 * 12.0).abs() < 1e-9);
+        s.matvec(&s.k, &ones, &mut out);
+        assert!(out.iter().all(|v| v.abs() < 1e-3));
+    }
+}

@@ -1,0 +1,447 @@
+//! The case file (TOML): serde structs with unknown keys denied, defaults, `validate()`, and the
+//! embedded seed case. Turning a case into a model lives in `model.rs`.
+
+use crate::error::{Result, VbiError};
+use crate::support::Support;
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde::Deserialize;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The embedded default: the seed paper's §5 bridge.
+pub const SEED_CASE: &str = include_str!("seed_case.toml");
+
+/// Name used in messages for the embedded case.
+pub const SEED_CASE_NAME: &str = "<embedded seed case>";
+
+/// A whole case file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub title: Option<String>,
+    pub bridge: BridgeSpec,
+    /// Where the case came from (for messages and relative paths); not a file key.
+    #[serde(skip)]
+    pub source: CaseSource,
+}
+
+/// The origin of a case: a file on disk, or the embedded seed case.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum CaseSource {
+    #[default]
+    Embedded,
+    File(PathBuf),
+}
+
+impl CaseSource {
+    pub fn name(&self) -> String {
+        match self {
+            CaseSource::Embedded => SEED_CASE_NAME.to_string(),
+            CaseSource::File(p) => p.display().to_string(),
+        }
+    }
+
+    /// Resolve a path named inside the case: relative to the case file's folder if it exists
+    /// there, else relative to the working directory.
+    pub fn resolve(&self, path: &str) -> PathBuf {
+        let p = Path::new(path);
+        if let CaseSource::File(f) = self {
+            if let Some(dir) = f.parent() {
+                let cand = dir.join(p);
+                if p.is_relative() && cand.exists() {
+                    return cand;
+                }
+            }
+        }
+        p.to_path_buf()
+    }
+}
+
+/// `[bridge]`: either a uniform multi-span bridge from the keys below, or `mesh = "file"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BridgeSpec {
+    /// span lengths, m, left to right
+    pub spans: Option<Vec<f64>>,
+    /// one per support (spans + 1)
+    pub supports: Option<Vec<SupportSpec>>,
+    /// Young's modulus, Pa
+    #[serde(rename = "E")]
+    pub e: Option<f64>,
+    /// second moment of area, m⁴
+    #[serde(rename = "I")]
+    pub i: Option<f64>,
+    /// ρ, kg/m
+    pub mass_per_length: Option<f64>,
+    /// c, N s/m², default 0
+    pub damping_per_length: Option<f64>,
+    pub elements_per_span: Option<i64>,
+    /// an explicit mesh file instead of the keys above
+    pub mesh: Option<String>,
+    /// optional Rayleigh damping added to c: coefficients, or a ratio fitted to two modes
+    pub rayleigh: Option<RayleighSpec>,
+}
+
+/// `[bridge.rayleigh]`: `alpha` (1/s) and/or `beta` (s), or `ratio` with `modes = [i, j]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RayleighSpec {
+    pub alpha: Option<f64>,
+    pub beta: Option<f64>,
+    pub ratio: Option<f64>,
+    pub modes: Option<[usize; 2]>,
+}
+
+/// A support as written in a case or mesh file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportSpec(pub Support);
+
+impl<'de> Deserialize<'de> for SupportSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = SupportSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                write!(
+                    f,
+                    "\"pinned\", \"fixed\", \"free\" or {{ vertical = N/m, rotational = N m/rad }}"
+                )
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<SupportSpec, E> {
+                Support::from_word(v).map(SupportSpec).ok_or_else(|| {
+                    E::custom(format!(
+                        "unknown support \"{v}\": expected \"pinned\", \"fixed\", \"free\" or {{ vertical = N/m, rotational = N m/rad }}"
+                    ))
+                })
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                mut m: A,
+            ) -> std::result::Result<SupportSpec, A::Error> {
+                let (mut vertical, mut rotational) = (None, None);
+                while let Some(k) = m.next_key::<String>()? {
+                    match k.as_str() {
+                        "vertical" => vertical = Some(m.next_value::<f64>()?),
+                        "rotational" => rotational = Some(m.next_value::<f64>()?),
+                        other => {
+                            return Err(de::Error::custom(format!(
+                                "unknown key `{other}` in an elastic support: expected `vertical` (N/m) and `rotational` (N m/rad)"
+                            )))
+                        }
+                    }
+                }
+                let vertical = vertical.unwrap_or(0.0);
+                let rotational = rotational.unwrap_or(0.0);
+                for (key, v, unit) in [
+                    ("vertical", vertical, "N/m"),
+                    ("rotational", rotational, "N m/rad"),
+                ] {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(de::Error::custom(format!(
+                            "elastic support `{key}` = {v}: expected a finite stiffness >= 0 {unit}"
+                        )));
+                    }
+                }
+                Ok(SupportSpec(Support::Elastic {
+                    vertical,
+                    rotational,
+                }))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Case {
+    /// The embedded seed case.
+    pub fn seed() -> Case {
+        Case::parse(SEED_CASE, CaseSource::Embedded).expect("the embedded seed case is valid")
+    }
+
+    /// Read and validate a case file.
+    pub fn load(path: &Path) -> Result<Case> {
+        let text = std::fs::read_to_string(path).map_err(|e| VbiError::io(path, e))?;
+        Case::parse(&text, CaseSource::File(path.to_path_buf()))
+    }
+
+    /// The case at `path`, or the embedded seed case when none is given.
+    pub fn load_or_seed(path: Option<&Path>) -> Result<Case> {
+        match path {
+            Some(p) => Case::load(p),
+            None => Ok(Case::seed()),
+        }
+    }
+
+    /// Parse and validate case text.
+    pub fn parse(text: &str, source: CaseSource) -> Result<Case> {
+        let name = source.name();
+        let mut case: Case = parse_toml(text, &name)?;
+        case.source = source;
+        case.validate(text)?;
+        Ok(case)
+    }
+
+    /// Check every value for physical sense; errors name the file, line, key, value and unit.
+    pub fn validate(&self, text: &str) -> Result<()> {
+        let file = self.source.name();
+        let err = |key: &str, msg: String| VbiError::Input {
+            file: file.clone(),
+            line: key_line(text, "bridge", key.rsplit('.').next().unwrap_or(key)),
+            key: key.to_string(),
+            message: msg,
+        };
+        let b = &self.bridge;
+        if b.mesh.is_some() {
+            for (key, given) in [
+                ("bridge.spans", b.spans.is_some()),
+                ("bridge.supports", b.supports.is_some()),
+                ("bridge.E", b.e.is_some()),
+                ("bridge.I", b.i.is_some()),
+                ("bridge.mass_per_length", b.mass_per_length.is_some()),
+                ("bridge.damping_per_length", b.damping_per_length.is_some()),
+                ("bridge.elements_per_span", b.elements_per_span.is_some()),
+            ] {
+                if given {
+                    return Err(err(
+                        key,
+                        "given together with `bridge.mesh`: the mesh file holds the geometry and sections; remove one".into(),
+                    ));
+                }
+            }
+        } else {
+            let need = |key: &str, v: Option<f64>, unit: &str| -> Result<f64> {
+                let v = v.ok_or_else(|| {
+                    err(
+                        key,
+                        format!(
+                            "missing: expected a positive number in {unit} (or give `bridge.mesh`)"
+                        ),
+                    )
+                })?;
+                positive(v).ok_or_else(|| {
+                    err(
+                        key,
+                        format!("= {v}: expected a positive finite number in {unit}"),
+                    )
+                })
+            };
+            need("bridge.E", b.e, "Pa")?;
+            need("bridge.I", b.i, "m^4")?;
+            need("bridge.mass_per_length", b.mass_per_length, "kg/m")?;
+            if let Some(c) = b.damping_per_length {
+                if !(c.is_finite() && c >= 0.0) {
+                    return Err(err(
+                        "bridge.damping_per_length",
+                        format!("= {c}: expected a finite number >= 0 in N s/m^2"),
+                    ));
+                }
+            }
+            let spans = b.spans.as_ref().ok_or_else(|| {
+                err(
+                    "bridge.spans",
+                    "missing: expected a list of span lengths in m, e.g. [100.0]".into(),
+                )
+            })?;
+            if spans.is_empty() {
+                return Err(err(
+                    "bridge.spans",
+                    "is empty: expected at least one span length in m".into(),
+                ));
+            }
+            for (k, &l) in spans.iter().enumerate() {
+                if positive(l).is_none() {
+                    return Err(err(
+                        "bridge.spans",
+                        format!("span {} = {l}: expected a positive length in m", k + 1),
+                    ));
+                }
+            }
+            let supports = b.supports.as_ref().ok_or_else(|| {
+                err(
+                    "bridge.supports",
+                    format!("missing: expected {} supports (spans + 1)", spans.len() + 1),
+                )
+            })?;
+            if supports.len() != spans.len() + 1 {
+                return Err(err(
+                    "bridge.supports",
+                    format!(
+                        "has {} entries for {} span(s): expected spans + 1 = {}",
+                        supports.len(),
+                        spans.len(),
+                        spans.len() + 1
+                    ),
+                ));
+            }
+            match b.elements_per_span {
+                None => {
+                    return Err(err(
+                        "bridge.elements_per_span",
+                        "missing: expected a whole number >= 1".into(),
+                    ))
+                }
+                Some(n) if !(1..=1_000_000).contains(&n) => {
+                    return Err(err(
+                        "bridge.elements_per_span",
+                        format!("= {n}: expected a whole number from 1 to 1000000"),
+                    ))
+                }
+                _ => {}
+            }
+        }
+        if let Some(r) = &b.rayleigh {
+            let err = |key: &str, msg: String| VbiError::Input {
+                file: file.clone(),
+                line: key_line(
+                    text,
+                    "bridge.rayleigh",
+                    key.rsplit('.').next().unwrap_or(key),
+                ),
+                key: key.to_string(),
+                message: msg,
+            };
+            let coeffs = r.alpha.is_some() || r.beta.is_some();
+            if coeffs && (r.ratio.is_some() || r.modes.is_some()) {
+                return Err(err(
+                    "bridge.rayleigh",
+                    "give either `alpha`/`beta` or `ratio` (with `modes`), not both".into(),
+                ));
+            }
+            if !coeffs && r.ratio.is_none() {
+                return Err(err(
+                    "bridge.rayleigh",
+                    "expected `alpha` (1/s) and/or `beta` (s), or `ratio` with `modes = [i, j]`"
+                        .into(),
+                ));
+            }
+            for (key, v, unit) in [
+                ("bridge.rayleigh.alpha", r.alpha, "1/s"),
+                ("bridge.rayleigh.beta", r.beta, "s"),
+                ("bridge.rayleigh.ratio", r.ratio, "(fraction of critical)"),
+            ] {
+                if let Some(v) = v {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(err(
+                            key,
+                            format!("= {v}: expected a finite number >= 0 {unit}"),
+                        ));
+                    }
+                }
+            }
+            if let Some([i, j]) = r.modes {
+                if i == 0 || j == 0 || i == j {
+                    return Err(err(
+                        "bridge.rayleigh.modes",
+                        format!("= [{i}, {j}]: expected two different mode numbers >= 1"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn positive(v: f64) -> Option<f64> {
+    (v.is_finite() && v > 0.0).then_some(v)
+}
+
+/// Deserialize TOML text, turning the parser's error into a one-line message with file and line.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| 1 + text[..s.start.min(text.len())].matches('\n').count());
+        VbiError::Input {
+            file: file.to_string(),
+            line,
+            key: String::new(),
+            message: e.message().trim().replace('\n', " "),
+        }
+    })
+}
+
+/// The 1-based line where `key = …` is written inside `[section]`, found by a plain scan (for
+/// messages about values that parsed but make no physical sense).
+pub fn key_line(text: &str, section: &str, key: &str) -> Option<usize> {
+    let mut current = String::new();
+    for (n, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.starts_with('[') {
+            current = line
+                .trim_matches(|c| c == '[' || c == ']')
+                .trim()
+                .to_string();
+            continue;
+        }
+        if current == section {
+            if let Some((k, _)) = line.split_once('=') {
+                if k.trim().trim_matches('"') == key {
+                    return Some(n + 1);
+                }
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Case> {
+        Case::parse(text, CaseSource::File("case.toml".into()))
+    }
+
+    const GOOD: &str = "[bridge]\nspans = [10.0]\nsupports = [\"pinned\", { vertical = 1e9, rotational = 0.0 }]\nE = 1e9\nI = 1.0\nmass_per_length = 10.0\nelements_per_span = 4\n";
+
+    #[test]
+    fn seed_case_parses() {
+        let c = Case::seed();
+        assert_eq!(c.bridge.spans, Some(vec![100.0]));
+        assert_eq!(c.bridge.e, Some(207e9));
+        assert_eq!(c.bridge.damping_per_length, Some(1750.0));
+    }
+
+    #[test]
+    fn elastic_support_parses() {
+        let c = parse(GOOD).unwrap();
+        let s = c.bridge.supports.unwrap();
+        assert_eq!(
+            s[1].0,
+            Support::Elastic {
+                vertical: 1e9,
+                rotational: 0.0
+            }
+        );
+    }
+
+    #[test]
+    fn bad_inputs_name_the_key() {
+        let cases = [
+            (GOOD.replace("E = 1e9", "E = -1e9"), "bridge.E", Some(4)),
+            (GOOD.replace("E = 1e9\n", ""), "bridge.E", None),
+            (
+                GOOD.replace("elements_per_span = 4", "elements_per_span = 0"),
+                "bridge.elements_per_span",
+                Some(7),
+            ),
+            (GOOD.replace("\"pinned\", ", ""), "bridge.supports", Some(3)),
+        ];
+        for (text, key, line) in cases {
+            match parse(&text) {
+                Err(VbiError::Input {
+                    key: k, line: l, ..
+                }) => {
+                    assert_eq!(k, key);
+                    assert_eq!(l, line, "{key}");
+                }
+                other => panic!("{key}: expected an input error, got {other:?}"),
+            }
+        }
+        let e = parse(&GOOD.replace("I = 1.0", "I = 1.0\nEe = 3.0")).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("Ee") && msg.contains("case.toml:6"), "{msg}");
+        let e = parse(&GOOD.replace("\"pinned\"", "\"hinged\"")).unwrap_err();
+        assert!(e.to_string().contains("hinged"), "{e}");
+    }
+}

@@ -1,0 +1,20 @@
+//! vbi — vehicle–bridge interaction with Hermite beam finite elements.
+//!
+//! Data flow: case file → model (mesh, supports) → assembled bridge (sparse M, K, C) →
+//! analyses (modes; later the coupled time loop) → files.
+
+pub mod assembly;
+pub mod case;
+pub mod closed_form;
+pub mod element;
+pub mod error;
+pub mod factor;
+pub mod mesh;
+pub mod mesh_file;
+pub mod model;
+pub mod modes;
+pub mod output;
+pub mod statics;
+pub mod support;
+
+pub use error::{Result, VbiError};

@@ -1,0 +1,155 @@
+//! The `vbi` command line: parses arguments, calls the library, prints. No physics here.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use vbi::case::Case;
+use vbi::error::Result;
+use vbi::model::BridgeModel;
+use vbi::modes::{self, ModeParams};
+use vbi::output;
+
+#[derive(Parser)]
+#[command(
+    name = "vbi",
+    version,
+    about = "Vehicle-bridge interaction with Hermite beam finite elements"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Natural frequencies and mode shapes of the bridge, beside closed forms where they exist
+    Modes {
+        /// case file (TOML); default: the embedded seed case
+        case: Option<PathBuf>,
+        /// number of modes
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// CSV of mode,frequency_hz,closed_form_hz,relative_error
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// CSV of mode shapes (deflection at every node, mass-normalised)
+        #[arg(long)]
+        shapes: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Modes {
+            case,
+            count,
+            out,
+            shapes,
+        } => cmd_modes(case, count, out, shapes),
+    }
+}
+
+fn fmt_opt(v: Option<f64>, prec: usize) -> String {
+    v.map_or(String::new(), |v| format!("{v:.prec$e}"))
+}
+
+fn cmd_modes(
+    case: Option<PathBuf>,
+    count: usize,
+    out: Option<PathBuf>,
+    shapes: Option<PathBuf>,
+) -> Result<()> {
+    let params = ModeParams {
+        count,
+        ..Default::default()
+    };
+    params.validate()?;
+    let case = Case::load_or_seed(case.as_deref())?;
+    let model = BridgeModel::from_case(&case)?;
+    let sys = model.assemble()?;
+    let (modes, rows) = modes::frequency_table(&sys, &model.mesh, &params)?;
+    println!(
+        "{}: {} elements, {} DOFs",
+        case.title.as_deref().unwrap_or(&case.source.name()),
+        model.mesh.element_count(),
+        sys.size()
+    );
+    println!(
+        "{:>5} {:>16} {:>16} {:>15}",
+        "mode", "frequency_hz", "closed_form_hz", "relative_error"
+    );
+    for r in &rows {
+        let c = r
+            .closed_form_hz
+            .map_or(String::new(), |c| format!("{c:.9}"));
+        println!(
+            "{:>5} {:>16.9} {:>16} {:>15}",
+            r.mode,
+            r.frequency_hz,
+            c,
+            fmt_opt(r.relative_error, 3)
+        );
+    }
+    if modes.omega2.len() < count {
+        eprintln!(
+            "note: the mesh has only {} free DOFs, so only {} modes",
+            sys.size(),
+            modes.omega2.len()
+        );
+    }
+    if let Some(path) = out {
+        let header = ["mode", "frequency_hz", "closed_form_hz", "relative_error"].map(String::from);
+        let table: Vec<Vec<String>> = rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.mode.to_string(),
+                    format!("{:.12e}", r.frequency_hz),
+                    fmt_opt(r.closed_form_hz, 12),
+                    fmt_opt(r.relative_error, 6),
+                ]
+            })
+            .collect();
+        output::write_csv(&path, &header, &table)?;
+    }
+    if let Some(path) = shapes {
+        let mut header = vec!["x_m".to_string()];
+        header.extend((1..=rows.len()).map(|k| format!("mode_{k}")));
+        let cols: Vec<Vec<f64>> = modes
+            .shapes
+            .iter()
+            .map(|s| modes::nodal_deflections(&sys, s))
+            .collect();
+        let table: Vec<Vec<String>> = model
+            .mesh
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                let mut r = vec![format!("{x}")];
+                r.extend(cols.iter().map(|c| format!("{:.9e}", c[i])));
+                r
+            })
+            .collect();
+        output::write_csv(&path, &header, &table)?;
+    }
+    Ok(())
+}

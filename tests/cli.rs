@@ -1,0 +1,135 @@
+//! End-to-end checks of the `vbi` binary: exit codes and messages.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn vbi(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vbi-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const GOOD: &str = "[bridge]\nspans = [100.0]\nsupports = [\"pinned\", \"pinned\"]\nE = 207e9\nI = 0.174\nmass_per_length = 20000.0\nelements_per_span = 20\n";
+
+#[test]
+fn modes_on_the_embedded_case_writes_the_csv() {
+    let d = scratch("modes");
+    let out = d.join("modes.csv");
+    let shapes = d.join("shapes.csv");
+    let (code, stdout, stderr) = vbi(&[
+        "modes",
+        "--count",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+        "--shapes",
+        shapes.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("0.2107971"), "{stdout}");
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("mode,frequency_hz,closed_form_hz,relative_error")
+    );
+    assert_eq!(lines.count(), 4);
+    let s = std::fs::read_to_string(&shapes).unwrap();
+    assert!(s.starts_with("x_m,mode_1,mode_2,mode_3,mode_4"));
+    assert_eq!(s.lines().count(), 102);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_mesh_without_closed_form_leaves_the_column_empty() {
+    let d = scratch("mesh");
+    let case = d.join("c.toml");
+    let mesh = std::fs::canonicalize("meshes/stepped-bridge.toml").unwrap();
+    std::fs::write(&case, format!("[bridge]\nmesh = \"{}\"\n", mesh.display())).unwrap();
+    let out = d.join("m.csv");
+    let (code, _, stderr) = vbi(&[
+        "modes",
+        case.to_str().unwrap(),
+        "--count",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let csv = std::fs::read_to_string(&out).unwrap();
+    assert!(csv.lines().nth(1).unwrap().ends_with(",,"), "{csv}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn bad_case_files_give_a_one_line_error_naming_the_key_and_exit_2() {
+    let d = scratch("bad");
+    let cases = [
+        ("missing", GOOD.replace("E = 207e9\n", ""), "bridge.E"),
+        (
+            "unknown",
+            GOOD.replace("I = 0.174", "I = 0.174\nmass = 3.0"),
+            "mass",
+        ),
+        (
+            "negative",
+            GOOD.replace("E = 207e9", "E = -207e9"),
+            "bridge.E",
+        ),
+        (
+            "count",
+            GOOD.replace("\"pinned\", \"pinned\"", "\"pinned\""),
+            "bridge.supports",
+        ),
+        (
+            "zero",
+            GOOD.replace("elements_per_span = 20", "elements_per_span = 0"),
+            "bridge.elements_per_span",
+        ),
+        (
+            "word",
+            GOOD.replace("\"pinned\", \"pinned\"", "\"pinned\", \"roller\""),
+            "roller",
+        ),
+    ];
+    for (name, text, key) in cases {
+        let path = d.join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = d.join(format!("{name}.csv"));
+        let (code, stdout, stderr) = vbi(&[
+            "modes",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{name}: {stderr}");
+        assert!(stdout.is_empty(), "{name}: {stdout}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{name}: {stderr}");
+        assert!(
+            stderr.contains(key) && stderr.contains(&format!("{name}.toml")),
+            "{name}: {stderr}"
+        );
+        assert!(!out.exists(), "{name}: output written despite the error");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(vbi(&["modes", "--count", "0"]).0, 2);
+    assert_eq!(vbi(&["nonsense"]).0, 2);
+    assert_eq!(vbi(&["modes", "/no/such/case.toml"]).0, 2);
+}
