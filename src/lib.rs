@@ -3,9 +3,12 @@
 //! Data flow: case file → model (mesh, supports) → assembled bridge (sparse M, K, C) →
 //! analyses (modes; later the coupled time loop) → files.
 
+pub mod analytic;
 pub mod assembly;
 pub mod case;
 pub mod closed_form;
+pub mod contact;
+pub mod coupled;
 pub mod element;
 pub mod error;
 pub mod factor;
@@ -13,8 +16,11 @@ pub mod mesh;
 pub mod mesh_file;
 pub mod model;
 pub mod modes;
+pub mod newmark;
 pub mod output;
+pub mod road;
 pub mod statics;
 pub mod support;
+pub mod vehicle;
 
 pub use error::{Result, VbiError};

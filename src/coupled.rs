@@ -1,0 +1,677 @@
+//! The coupled bridge + vehicle time loop (Newmark-β, no iteration between subsystems).
+//!
+//! Per step the unknowns are the bridge DOFs y and the vehicle DOFs z at tₙ₊₁. With Newmark's
+//! ẏ = a1 y + ẏ*, ÿ = a0 y + ÿ*, every contact term is linear in y: axle a on the bridge loads
+//! it through its shape vector nₐ with pₐ = −(Pₐ + hₐᵀy + qₐ − κₐ z_j − q'ₐ). The bridge matrix
+//! A = K + a0 M + a1 C never changes and is factorised once; one solve with 1 + m columns gives
+//! Y0 = A⁻¹b and Wₐ = A⁻¹nₐ, and the m scalars sₐ = hₐᵀy follow from an m × m system (Woodbury
+//! on the contact terms, Schur complement on the vehicle's constant effective matrix). A step
+//! costs one sparse triangular solve pair with 1 + m columns, two sparse products and O(m²):
+//! O(DOFs), nothing factorised, nothing allocated.
+
+use crate::assembly::BridgeSystem;
+use crate::contact::ContactPoint;
+use crate::element;
+use crate::error::{Result, VbiError};
+use crate::factor::SpdFactor;
+use crate::mesh::Mesh;
+use crate::newmark::Newmark;
+use crate::road::{Road, RoadValue};
+use crate::vehicle::{Contact, VehicleSystem};
+use nalgebra::DMatrix;
+
+/// Run settings (SI units; the CLI converts km/h).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunParams {
+    /// initial speed of the vehicle, m/s
+    pub speed: f64,
+    /// constant acceleration, m/s²
+    pub acceleration: f64,
+    pub dt: f64,
+    pub beta: f64,
+    pub gamma: f64,
+    /// free vibration after the last axle leaves, s
+    pub after_exit: f64,
+    pub gravity: f64,
+    /// probe positions, m
+    pub probes: Vec<f64>,
+    /// include v ∂y/∂x in ẇ (and the convective terms of eq. 4 for rigid masses)
+    pub convective: bool,
+    /// record the bridge's mechanical energy ½ẏᵀMẏ + ½yᵀKy every step
+    pub record_energy: bool,
+}
+
+impl Default for RunParams {
+    fn default() -> Self {
+        RunParams {
+            speed: 20.0,
+            acceleration: 0.0,
+            dt: 1e-3,
+            beta: 0.25,
+            gamma: 0.5,
+            after_exit: 0.0,
+            gravity: 9.81,
+            probes: vec![],
+            convective: true,
+            record_energy: false,
+        }
+    }
+}
+
+impl RunParams {
+    pub fn validate(&self) -> Result<()> {
+        let bad = |k: &str, m: String| Err(VbiError::input("", k, m));
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            return bad(
+                "run.speed_kmh",
+                format!("= {} km/h: expected a speed > 0", self.speed * 3.6),
+            );
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return bad(
+                "run.dt",
+                format!("= {} s: expected a time step > 0", self.dt),
+            );
+        }
+        if !self.acceleration.is_finite() {
+            return bad(
+                "run.acceleration",
+                format!("= {}: expected a finite number in m/s^2", self.acceleration),
+            );
+        }
+        if !(self.after_exit.is_finite() && self.after_exit >= 0.0) {
+            return bad(
+                "run.after_exit",
+                format!("= {} s: expected a duration >= 0", self.after_exit),
+            );
+        }
+        if !(self.gravity.is_finite() && self.gravity >= 0.0) {
+            return bad(
+                "run.gravity",
+                format!("= {}: expected a finite number >= 0 in m/s^2", self.gravity),
+            );
+        }
+        Newmark::new(self.beta, self.gamma, self.dt).map(|_| ())
+    }
+}
+
+/// First instant a tyre would pull on the road (the seed's onset of separation, §2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLoss {
+    pub axle: usize,
+    pub t: f64,
+    pub x: f64,
+}
+
+/// Everything recorded during a run.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub times: Vec<f64>,
+    pub x_front: Vec<f64>,
+    pub probes: Vec<f64>,
+    /// [probe][step]
+    pub probe_deflection: Vec<Vec<f64>>,
+    pub probe_velocity: Vec<Vec<f64>>,
+    pub probe_acceleration: Vec<Vec<f64>>,
+    pub probe_moment: Vec<Vec<f64>>,
+    /// [dof][step]
+    pub vehicle: Vec<Vec<f64>>,
+    pub vehicle_names: Vec<String>,
+    /// [axle][step], compressive positive, N
+    pub contact_force: Vec<Vec<f64>>,
+    /// node positions and, per node, max |y| and max |M| over time with their times
+    pub nodes: Vec<f64>,
+    pub max_abs_deflection: Vec<f64>,
+    pub t_deflection: Vec<f64>,
+    pub max_abs_moment: Vec<f64>,
+    pub t_moment: Vec<f64>,
+    /// per step: max over x of |y| and of |M| with where (the seed's y_max^x(t), §5 step 2)
+    pub deflection_max_x: Vec<(f64, f64)>,
+    pub moment_max_x: Vec<(f64, f64)>,
+    pub energy: Vec<f64>,
+    pub contact_loss: Option<ContactLoss>,
+    pub t_exit: f64,
+    pub cg_offset: f64,
+    pub dt: f64,
+}
+
+/// One element's share of a probe reading: padded DOFs, N for w, −EI N''/count for M, 1/count.
+type ProbePart = (usize, [usize; 4], [f64; 4], [f64; 4], f64);
+
+/// Where a probe reads the field: elements, weights on their DOFs for w and for w''.
+#[derive(Debug, Clone)]
+struct Probe {
+    parts: Vec<ProbePart>,
+}
+
+impl Probe {
+    fn new(mesh: &Mesh, sys: &BridgeSystem, x: f64) -> Option<Probe> {
+        let loc = mesh.locate(x)?;
+        let pad = sys.size();
+        let mut elems = vec![(loc.element, loc.s)];
+        // on an interior node the moment is averaged between the two elements (curvature jumps)
+        let node = mesh
+            .nodes
+            .iter()
+            .position(|&xn| (xn - x).abs() <= 1e-12 * mesh.length().max(1.0));
+        if let Some(i) = node {
+            elems.clear();
+            if i > 0 {
+                elems.push((i - 1, 1.0));
+            }
+            if i < mesh.nodes.len() - 1 {
+                elems.push((i, 0.0));
+            }
+        }
+        let w = 1.0 / elems.len() as f64;
+        let parts = elems
+            .into_iter()
+            .map(|(e, s)| {
+                let sh = element::shape(s, mesh.element_length(e));
+                let ei = mesh.sections[e].ei;
+                (
+                    e,
+                    sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
+                    sh.n,
+                    sh.ddn.map(|v| -ei * v * w),
+                    w,
+                )
+            })
+            .collect();
+        Some(Probe { parts })
+    }
+
+    #[inline]
+    fn read(&self, u: &[f64]) -> (f64, f64) {
+        let mut w = 0.0;
+        let mut m = 0.0;
+        for (_, d, n, b, f) in &self.parts {
+            let mut ww = 0.0;
+            for k in 0..4 {
+                ww += n[k] * u[d[k]];
+                m += b[k] * u[d[k]];
+            }
+            w += f * ww;
+        }
+        (w, m)
+    }
+}
+
+/// Time until the last axle leaves the deck under u(t) = v t + ½ a t².
+pub fn exit_time(params: &RunParams, distance: f64) -> Result<f64> {
+    let (v, a) = (params.speed, params.acceleration);
+    if a == 0.0 {
+        return Ok(distance / v);
+    }
+    let disc = v * v + 2.0 * a * distance;
+    if disc < 0.0 {
+        return Err(VbiError::input(
+            "",
+            "run.acceleration",
+            format!("= {a} m/s^2: the vehicle stops after {:.3} m, before its last axle leaves the bridge ({distance:.3} m)", -v * v / (2.0 * a)),
+        ));
+    }
+    Ok((disc.sqrt() - v) / a)
+}
+
+/// Solve the m × m system `a x = b` in place by Gaussian elimination with partial pivoting
+/// (m is the number of axles on the bridge; no allocation).
+fn small_solve(a: &mut [f64], b: &mut [f64], m: usize, stride: usize) -> bool {
+    for c in 0..m {
+        let p = (c..m)
+            .max_by(|&i, &j| a[i * stride + c].abs().total_cmp(&a[j * stride + c].abs()))
+            .unwrap_or(c);
+        if a[p * stride + c] == 0.0 || !a[p * stride + c].is_finite() {
+            return false;
+        }
+        if p != c {
+            for k in 0..m {
+                a.swap(p * stride + k, c * stride + k);
+            }
+            b.swap(p, c);
+        }
+        for r in c + 1..m {
+            let f = a[r * stride + c] / a[c * stride + c];
+            for k in c..m {
+                a[r * stride + k] -= f * a[c * stride + k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    for c in (0..m).rev() {
+        let mut s = b[c];
+        for k in c + 1..m {
+            s -= a[c * stride + k] * b[k];
+        }
+        b[c] = s / a[c * stride + c];
+    }
+    true
+}
+
+/// Run one crossing.
+pub fn simulate(
+    mesh: &Mesh,
+    sys: &BridgeSystem,
+    vehicle: &VehicleSystem,
+    road: &Road,
+    params: &RunParams,
+) -> Result<RunResult> {
+    params.validate()?;
+    let nm = Newmark::new(params.beta, params.gamma, params.dt)?;
+    let n = sys.size();
+    let nv = vehicle.dofs();
+    let na = vehicle.axles.len();
+    let deck = mesh.length();
+    let x0 = mesh.start();
+    let t_exit = exit_time(params, deck + vehicle.length())?;
+    let steps = ((t_exit + params.after_exit) / params.dt - 1e-9)
+        .ceil()
+        .max(1.0) as usize;
+
+    // A = K + a0 M + a1 C, factorised once; scratch for 1 + na right-hand sides.
+    let a_vals = sys.combine(&[(1.0, &sys.k), (nm.a0, &sys.m), (nm.a1, &sys.c)]);
+    let mut factor = SpdFactor::with_columns(sys, &a_vals, 1 + na).map_err(|e| {
+        VbiError::Numerical(format!(
+            "the effective bridge matrix K + a0 M + a1 C is not positive definite ({e})"
+        ))
+    })?;
+    // vehicle: A_v = K_v + a0 M_v + a1 C_v (tyres grounded), inverted once
+    let av = &vehicle.stiffness + &vehicle.mass * nm.a0 + &vehicle.damping * nm.a1;
+    let av_inv = if nv > 0 {
+        av.try_inverse().ok_or_else(|| {
+            VbiError::Numerical("the vehicle's effective matrix is singular".into())
+        })?
+    } else {
+        DMatrix::zeros(0, 0)
+    };
+
+    // state (bridge vectors padded with one zero slot for constrained DOFs)
+    let mut y = vec![0.0; n + 1];
+    let mut yd = vec![0.0; n + 1];
+    let mut ydd = vec![0.0; n + 1];
+    let mut yds = vec![0.0; n + 1];
+    let mut ydds = vec![0.0; n + 1];
+    let mut rb = vec![0.0; n];
+    let mut tmp = vec![0.0; n];
+    let mut block = vec![0.0; n * (1 + na)];
+    let (mut z, mut zd, mut zdd) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    let (mut zds, mut zdds, mut rv, mut z0) =
+        (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    // per-axle work
+    let mut on: Vec<Option<ContactPoint>> = vec![None; na];
+    let mut col: Vec<usize> = vec![0; na]; // column in `block` of an on-bridge axle
+    let mut h = vec![[0.0f64; 4]; na];
+    let mut kappa = vec![0.0; na];
+    let mut road_v: Vec<RoadValue> = vec![[0.0; 3]; na];
+    let mut active: Vec<usize> = Vec::with_capacity(na);
+    let mut smat = vec![0.0; na * na];
+    let mut svec = vec![0.0; na];
+    let mut g = vec![0.0; na * na];
+
+    let probes: Vec<Probe> = params
+        .probes
+        .iter()
+        .map(|&x| {
+            Probe::new(mesh, sys, x).ok_or_else(|| {
+                VbiError::input(
+                    "",
+                    "run.probes",
+                    format!(
+                        "probe at {x} m is off the bridge ({} m to {} m)",
+                        mesh.start(),
+                        mesh.end()
+                    ),
+                )
+            })
+        })
+        .collect::<Result<_>>()?;
+    let np = probes.len();
+    let cap = steps + 1;
+    let series = |k: usize| {
+        (0..k)
+            .map(|_| Vec::with_capacity(cap))
+            .collect::<Vec<Vec<f64>>>()
+    };
+    let mut res = RunResult {
+        times: Vec::with_capacity(cap),
+        x_front: Vec::with_capacity(cap),
+        probes: params.probes.clone(),
+        probe_deflection: series(np),
+        probe_velocity: series(np),
+        probe_acceleration: series(np),
+        probe_moment: series(np),
+        vehicle: series(nv),
+        vehicle_names: vehicle.dof_names.clone(),
+        contact_force: series(na),
+        nodes: mesh.nodes.clone(),
+        max_abs_deflection: vec![0.0; mesh.nodes.len()],
+        t_deflection: vec![0.0; mesh.nodes.len()],
+        max_abs_moment: vec![0.0; mesh.nodes.len()],
+        t_moment: vec![0.0; mesh.nodes.len()],
+        deflection_max_x: Vec::with_capacity(cap),
+        moment_max_x: Vec::with_capacity(cap),
+        energy: Vec::with_capacity(if params.record_energy { cap } else { 0 }),
+        contact_loss: None,
+        t_exit,
+        cg_offset: vehicle.cg_offset,
+        dt: params.dt,
+    };
+    let mut node_moment = vec![0.0; mesh.nodes.len()];
+    let elem_dofs: Vec<[usize; 4]> = (0..mesh.element_count())
+        .map(|e| sys.dofs.element(e).map(|d| d.unwrap_or(n)))
+        .collect();
+    let elem_curv: Vec<([f64; 4], [f64; 4])> = (0..mesh.element_count())
+        .map(|e| {
+            let h = mesh.element_length(e);
+            let ei = mesh.sections[e].ei;
+            (
+                element::shape(0.0, h).ddn.map(|v| -ei * v),
+                element::shape(1.0, h).ddn.map(|v| -ei * v),
+            )
+        })
+        .collect();
+    let node_w: Vec<usize> = sys
+        .dofs
+        .node_dofs
+        .iter()
+        .map(|d| d[0].unwrap_or(n))
+        .collect();
+
+    let mut record = |step: usize,
+                      t: f64,
+                      xf: f64,
+                      y: &[f64],
+                      yd: &[f64],
+                      ydd: &[f64],
+                      z: &[f64],
+                      forces: &[f64],
+                      res: &mut RunResult|
+     -> Result<()> {
+        res.times.push(t);
+        res.x_front.push(xf);
+        for (k, p) in probes.iter().enumerate() {
+            let (w, m) = p.read(y);
+            res.probe_deflection[k].push(w);
+            res.probe_moment[k].push(m);
+            res.probe_velocity[k].push(p.read(yd).0);
+            res.probe_acceleration[k].push(p.read(ydd).0);
+        }
+        for (k, v) in z.iter().enumerate() {
+            res.vehicle[k].push(*v);
+        }
+        for (k, f) in forces.iter().enumerate() {
+            res.contact_force[k].push(*f);
+        }
+        // nodal moments: the two elements' end values averaged (ends: the one element)
+        node_moment.iter_mut().for_each(|v| *v = 0.0);
+        let ne = elem_dofs.len();
+        for e in 0..ne {
+            let d = &elem_dofs[e];
+            let (c0, c1) = &elem_curv[e];
+            let (mut m0, mut m1) = (0.0, 0.0);
+            for k in 0..4 {
+                m0 += c0[k] * y[d[k]];
+                m1 += c1[k] * y[d[k]];
+            }
+            node_moment[e] += if e == 0 { m0 } else { 0.5 * m0 };
+            node_moment[e + 1] += if e == ne - 1 { m1 } else { 0.5 * m1 };
+        }
+        let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
+        for i in 0..node_w.len() {
+            let w = y[node_w[i]].abs();
+            let m = node_moment[i].abs();
+            if !(w.is_finite() && m.is_finite()) {
+                return Err(VbiError::Numerical(format!("the state became non-finite at step {step} (t = {t:.6} s), node {i} at x = {} m", res.nodes[i])));
+            }
+            if w > res.max_abs_deflection[i] {
+                res.max_abs_deflection[i] = w;
+                res.t_deflection[i] = t;
+            }
+            if m > res.max_abs_moment[i] {
+                res.max_abs_moment[i] = m;
+                res.t_moment[i] = t;
+            }
+            if w > ymax {
+                ymax = w;
+                yx = res.nodes[i];
+            }
+            if m > mmax {
+                mmax = m;
+                mx = res.nodes[i];
+            }
+        }
+        res.deflection_max_x.push((ymax, yx));
+        res.moment_max_x.push((mmax, mx));
+        Ok(())
+    };
+    let mut forces = vec![0.0; na];
+    for (a, ax) in vehicle.axles.iter().enumerate() {
+        // at t = 0 the vehicle rests in static equilibrium, so each tyre carries its static load
+        forces[a] = ax.static_load;
+    }
+    record(0, 0.0, x0, &y, &yd, &ydd, &z, &forces, &mut res)?;
+
+    for step in 1..=steps {
+        let t = step as f64 * params.dt;
+        let u = params.speed * t + 0.5 * params.acceleration * t * t;
+        let v = params.speed + params.acceleration * t;
+        let acc = params.acceleration;
+        let xf = x0 + u;
+        nm.predict(&y[..n], &yd[..n], &ydd[..n], &mut yds[..n], &mut ydds[..n]);
+        nm.predict(&z, &zd, &zdd, &mut zds, &mut zdds);
+        // bridge right-hand side −(M ÿ* + C ẏ*)
+        sys.matvec(&sys.m, &ydds[..n], &mut rb);
+        sys.matvec(&sys.c, &yds[..n], &mut tmp);
+        for i in 0..n {
+            rb[i] = -(rb[i] + tmp[i]);
+        }
+        // vehicle right-hand side −(M_v z̈* + C_v ż*)
+        for i in 0..nv {
+            let mut s = 0.0;
+            for j in 0..nv {
+                s += vehicle.mass[(i, j)] * zdds[j] + vehicle.damping[(i, j)] * zds[j];
+            }
+            rv[i] = -s;
+        }
+        active.clear();
+        for (a, ax) in vehicle.axles.iter().enumerate() {
+            let x = xf - ax.offset;
+            let cp = ContactPoint::at(mesh, &sys.dofs, x);
+            on[a] = cp;
+            road_v[a] = road.at(x - x0, deck);
+            kappa[a] = 0.0;
+            let Some(c) = cp else { continue };
+            let [r, r1, r2] = road_v[a];
+            let conv = if params.convective { v } else { 0.0 };
+            // load on the bridge = −nₐ (Pₐ + extra); extra collects the known part of eqs. 2–4
+            let extra = match ax.contact {
+                Contact::Force => {
+                    h[a] = [0.0; 4];
+                    0.0
+                }
+                Contact::Rigid { mass } => {
+                    // ẅ = nᵀÿ + 2v n'ᵀẏ + (v² n'' + a n')ᵀ y + v² r'' + a r'   (seed eq. 4)
+                    let (cv, ca) = (conv, if params.convective { acc } else { 0.0 });
+                    for k in 0..4 {
+                        h[a][k] = mass
+                            * (nm.a0 * c.n[k]
+                                + 2.0 * cv * nm.a1 * c.dn[k]
+                                + (cv * cv * c.ddn[k] + ca * c.dn[k]));
+                    }
+                    active.push(a);
+                    mass * (c.dot(&c.n, &ydds)
+                        + 2.0 * cv * c.dot(&c.dn, &yds)
+                        + v * v * r2
+                        + acc * r1)
+                }
+                Contact::Tyre {
+                    dof,
+                    stiffness: kt,
+                    damping: ct,
+                } => {
+                    // tyre force kt (w − z_j) + ct (ẇ − ż_j), w = nᵀy + r (eq. 2),
+                    // ẇ = nᵀẏ + v n'ᵀy + v r' (eq. 3; the seed's eq. 18 prints y for ẏ here)
+                    for k in 0..4 {
+                        h[a][k] = kt * c.n[k] + ct * (nm.a1 * c.n[k] + conv * c.dn[k]);
+                    }
+                    kappa[a] = kt + ct * nm.a1;
+                    let q = kt * r + ct * (c.dot(&c.n, &yds) + v * r1);
+                    rv[dof] += q;
+                    active.push(a);
+                    q - ct * zds[dof]
+                }
+            };
+            let p = ax.static_load + extra;
+            for k in 0..4 {
+                if c.dofs[k] < n {
+                    rb[c.dofs[k]] -= c.n[k] * p;
+                }
+            }
+        }
+        // Z0 = A_v⁻¹ r_v
+        for i in 0..nv {
+            z0[i] = (0..nv).map(|j| av_inv[(i, j)] * rv[j]).sum();
+        }
+        // one solve: [b | n_a for coupled axles]
+        let m = active.len();
+        block[..n].copy_from_slice(&rb);
+        for (ci, &a) in active.iter().enumerate() {
+            let c = on[a].as_ref().expect("active axles are on the bridge");
+            let colv = &mut block[(ci + 1) * n..(ci + 2) * n];
+            colv.iter_mut().for_each(|v| *v = 0.0);
+            for k in 0..4 {
+                if c.dofs[k] < n {
+                    colv[c.dofs[k]] += c.n[k];
+                }
+            }
+            col[a] = ci + 1;
+        }
+        factor.solve_in_place(&mut block[..n * (1 + m)], 1 + m);
+        if m > 0 {
+            // G_ab = h_aᵀ W_b, S = I + G − G diag(κ) F with F_bc = (A_v⁻¹)_{j_b j_c}
+            let hdot = |a: usize, colidx: usize, block: &[f64]| -> f64 {
+                let c = on[a].as_ref().unwrap();
+                let base = colidx * n;
+                (0..4)
+                    .filter(|&k| c.dofs[k] < n)
+                    .map(|k| h[a][k] * block[base + c.dofs[k]])
+                    .sum()
+            };
+            let tyre = |a: usize| match vehicle.axles[a].contact {
+                Contact::Tyre { dof, .. } => Some(dof),
+                _ => None,
+            };
+            for (i, &a) in active.iter().enumerate() {
+                for (j, &b) in active.iter().enumerate() {
+                    g[i * na + j] = hdot(a, col[b], &block);
+                }
+            }
+            for (i, &a) in active.iter().enumerate() {
+                let mut rhs = hdot(a, 0, &block);
+                for (j, &b) in active.iter().enumerate() {
+                    if let Some(jb) = tyre(b) {
+                        rhs += g[i * na + j] * kappa[b] * z0[jb];
+                    }
+                }
+                svec[i] = rhs;
+                for (l, &c) in active.iter().enumerate() {
+                    let mut s = if i == l { 1.0 } else { 0.0 } + g[i * na + l];
+                    if let Some(jc) = tyre(c) {
+                        for (j, &b) in active.iter().enumerate() {
+                            if let Some(jb) = tyre(b) {
+                                s -= g[i * na + j] * kappa[b] * av_inv[(jb, jc)];
+                            }
+                        }
+                    }
+                    smat[i * na + l] = s;
+                }
+            }
+            if !small_solve(&mut smat, &mut svec, m, na) {
+                return Err(VbiError::Numerical(format!(
+                    "singular contact system at step {step} (t = {t:.6} s)"
+                )));
+            }
+            // z = Z0 + Σ_c A_v⁻¹ e_{j_c} s_c
+            z.copy_from_slice(&z0);
+            for (l, &c) in active.iter().enumerate() {
+                if let Some(jc) = tyre(c) {
+                    for i in 0..nv {
+                        z[i] += av_inv[(i, jc)] * svec[l];
+                    }
+                }
+            }
+            // y = Y0 − Σ_b W_b (s_b − κ_b z_{j_b})
+            y[..n].copy_from_slice(&block[..n]);
+            for (j, &b) in active.iter().enumerate() {
+                let coef = svec[j] - tyre(b).map_or(0.0, |jb| kappa[b] * z[jb]);
+                let w = &block[col[b] * n..(col[b] + 1) * n];
+                for i in 0..n {
+                    y[i] -= w[i] * coef;
+                }
+            }
+        } else {
+            z.copy_from_slice(&z0);
+            y[..n].copy_from_slice(&block[..n]);
+        }
+        nm.correct(&y[..n], &yds[..n], &ydds[..n], &mut yd[..n], &mut ydd[..n]);
+        nm.correct(&z, &zds, &zdds, &mut zd, &mut zdd);
+        // contact forces, compressive positive
+        for (a, ax) in vehicle.axles.iter().enumerate() {
+            let [r, r1, r2] = road_v[a];
+            let conv = if params.convective { v } else { 0.0 };
+            forces[a] = ax.static_load
+                + match (ax.contact, on[a]) {
+                    (Contact::Force, _) => 0.0,
+                    (Contact::Rigid { mass }, Some(c)) => {
+                        let ca = if params.convective { acc } else { 0.0 };
+                        let wdd = c.dot(&c.n, &ydd)
+                            + 2.0 * conv * c.dot(&c.dn, &yd)
+                            + conv * conv * c.dot(&c.ddn, &y)
+                            + ca * c.dot(&c.dn, &y)
+                            + v * v * r2
+                            + acc * r1;
+                        mass * wdd
+                    }
+                    (Contact::Rigid { .. }, None) => 0.0,
+                    (
+                        Contact::Tyre {
+                            dof,
+                            stiffness,
+                            damping,
+                        },
+                        Some(c),
+                    ) => {
+                        let w = c.dot(&c.n, &y) + r;
+                        let wd = c.dot(&c.n, &yd) + conv * c.dot(&c.dn, &y) + v * r1;
+                        stiffness * (w - z[dof]) + damping * (wd - zd[dof])
+                    }
+                    (
+                        Contact::Tyre {
+                            dof,
+                            stiffness,
+                            damping,
+                        },
+                        None,
+                    ) => -stiffness * z[dof] - damping * zd[dof],
+                };
+            if forces[a] < 0.0 && res.contact_loss.is_none() {
+                res.contact_loss = Some(ContactLoss {
+                    axle: a,
+                    t,
+                    x: xf - ax.offset,
+                });
+            }
+        }
+        if params.record_energy {
+            sys.matvec(&sys.m, &yd[..n], &mut tmp);
+            let kin: f64 = tmp.iter().zip(&yd[..n]).map(|(a, b)| a * b).sum();
+            res.energy
+                .push(0.5 * kin + 0.5 * sys.stiffness_form(mesh, &y[..n]));
+        }
+        record(step, t, xf, &y, &yd, &ydd, &z, &forces, &mut res)?;
+    }
+    if params.record_energy {
+        res.energy.insert(0, 0.0);
+    }
+    Ok(res)
+}
