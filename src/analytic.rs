@@ -143,12 +143,13 @@ mod tests {
             mass: 1e3,
             damping: 300.0,
         };
-        let (v, j, h) = (25.0, 2, 1e-4);
+        let (v, j, h) = (25.0, 2, 1e-5); // FD truncation (ωh)²/6 ≈ 3e-8
         let t = 0.7;
         let q = |t: f64| unit_mode(&beam, j, v, t).0;
         let qdd = (q(t + h) - 2.0 * q(t) + q(t - h)) / (h * h);
         let qd = unit_mode(&beam, j, v, t).1;
-        assert!((qd - (q(t + h) - q(t - h)) / (2.0 * h)).abs() < 1e-6 * qd.abs().max(1e-12));
+        let fd = (q(t + h) - q(t - h)) / (2.0 * h);
+        assert!((qd - fd).abs() < 1e-6 * qd.abs(), "{qd} vs {fd}");
         let eta = 300.0 / 2e3;
         let w = beam.omega(j);
         let rhs = -2.0 / (1e3 * 30.0) * (j as f64 * PI * v / 30.0 * t).sin();
