@@ -20,6 +20,13 @@ pub const SEED_CASE_NAME: &str = "<embedded seed case>";
 pub struct Case {
     pub title: Option<String>,
     pub bridge: BridgeSpec,
+    /// `[vehicle]`: `model`, optional `preset`, and the model's keys (parsed by `vehicle`)
+    pub vehicle: Option<toml::Table>,
+    pub road: Option<RoadSpec>,
+    pub run: Option<RunSpec>,
+    /// The parsed vehicle (not a file key).
+    #[serde(skip)]
+    pub vehicle_model: Option<crate::vehicle::Vehicle>,
     /// Where the case came from (for messages and relative paths); not a file key.
     #[serde(skip)]
     pub source: CaseSource,
@@ -80,6 +87,35 @@ pub struct BridgeSpec {
     pub mesh: Option<String>,
     /// optional Rayleigh damping added to c: coefficients, or a ratio fitted to two modes
     pub rayleigh: Option<RayleighSpec>,
+}
+
+/// `[road]`: `profile = "smooth" | "iso8608" | "file"`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RoadSpec {
+    pub profile: String,
+    /// ISO 8608 class "A".."H"
+    pub class: Option<String>,
+    /// seed of the random phases
+    pub seed: Option<u64>,
+    /// CSV of x_m,r_m
+    pub path: Option<String>,
+}
+
+/// `[run]`: speed, time step, Newmark parameters, probes. All optional.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    pub speed_kmh: Option<f64>,
+    pub acceleration: Option<f64>,
+    pub dt: Option<f64>,
+    pub beta: Option<f64>,
+    pub gamma: Option<f64>,
+    pub after_exit: Option<f64>,
+    pub gravity: Option<f64>,
+    pub probes: Option<Vec<f64>>,
+    /// include v ∂y/∂x in the tyre's road velocity (default true)
+    pub convective: Option<bool>,
 }
 
 /// `[bridge.rayleigh]`: `alpha` (1/s) and/or `beta` (s), or `ratio` with `modes = [i, j]`.
@@ -178,6 +214,10 @@ impl Case {
         let mut case: Case = parse_toml(text, &name)?;
         case.source = source;
         case.validate(text)?;
+        if let Some(t) = &case.vehicle {
+            case.vehicle_model = Some(crate::vehicle::Vehicle::from_table(t, &name, text)?);
+        }
+        case.validate_run(text)?;
         Ok(case)
     }
 
@@ -335,6 +375,96 @@ impl Case {
                         format!("= [{i}, {j}]: expected two different mode numbers >= 1"),
                     ));
                 }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Case {
+    /// Checks of `[road]` and `[run]` that need no model.
+    fn validate_run(&self, text: &str) -> Result<()> {
+        let file = self.source.name();
+        let err = |section: &str, key: &str, msg: String| VbiError::Input {
+            file: file.clone(),
+            line: key_line(text, section, key),
+            key: format!("{section}.{key}"),
+            message: msg,
+        };
+        if let Some(r) = &self.road {
+            match r.profile.as_str() {
+                "smooth" => {}
+                "iso8608" => {
+                    let c = r.class.as_deref().unwrap_or("");
+                    if c.len() != 1
+                        || crate::road::iso8608_gd0(c.chars().next().unwrap_or(' ')).is_none()
+                    {
+                        return Err(err(
+                            "road",
+                            "class",
+                            format!("= \"{c}\": expected an ISO 8608 class \"A\" to \"H\""),
+                        ));
+                    }
+                }
+                "file" => {
+                    if r.path.is_none() {
+                        return Err(err("road", "path", "missing: profile = \"file\" needs path = \"road.csv\" (columns x_m,r_m)".into()));
+                    }
+                }
+                other => {
+                    return Err(err(
+                        "road",
+                        "profile",
+                        format!("= \"{other}\": expected \"smooth\", \"iso8608\" or \"file\""),
+                    ))
+                }
+            }
+        }
+        let run = self.run.clone().unwrap_or_default();
+        let pos = |key: &str, v: Option<f64>, unit: &str| -> Result<()> {
+            match v {
+                Some(x) if !(x.is_finite() && x > 0.0) => Err(err(
+                    "run",
+                    key,
+                    format!("= {x}: expected a finite number > 0 in {unit}"),
+                )),
+                _ => Ok(()),
+            }
+        };
+        pos("speed_kmh", run.speed_kmh, "km/h")?;
+        pos("dt", run.dt, "s")?;
+        pos("beta", run.beta, "(Newmark beta)")?;
+        pos("gamma", run.gamma, "(Newmark gamma)")?;
+        for (key, v, unit) in [
+            ("after_exit", run.after_exit, "s"),
+            ("gravity", run.gravity, "m/s^2"),
+        ] {
+            if let Some(x) = v {
+                if !(x.is_finite() && x >= 0.0) {
+                    return Err(err(
+                        "run",
+                        key,
+                        format!("= {x}: expected a finite number >= 0 in {unit}"),
+                    ));
+                }
+            }
+        }
+        if let Some(a) = run.acceleration {
+            if !a.is_finite() {
+                return Err(err(
+                    "run",
+                    "acceleration",
+                    format!("= {a}: expected a finite number in m/s^2"),
+                ));
+            }
+        }
+        if let Some(p) = &run.probes {
+            if let Some(x) = p.iter().find(|x| !x.is_finite()) {
+                return Err(err(
+                    "run",
+                    "probes",
+                    format!("contains {x}: expected positions in m"),
+                ));
             }
         }
         Ok(())

@@ -18,6 +18,7 @@ pub mod model;
 pub mod modes;
 pub mod newmark;
 pub mod output;
+pub mod response;
 pub mod road;
 pub mod statics;
 pub mod support;

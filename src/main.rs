@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use vbi::case::Case;
 use vbi::error::Result;
-use vbi::model::BridgeModel;
+use vbi::model::{BridgeModel, Scenario};
 use vbi::modes::{self, ModeParams};
 use vbi::output;
 
@@ -36,6 +36,17 @@ enum Command {
         #[arg(long)]
         shapes: Option<PathBuf>,
     },
+    /// One crossing of the vehicle over the bridge: histories, envelopes and the seed's maxima
+    Simulate {
+        /// case file (TOML); default: the seed bridge and half-car at 72 km/h
+        case: Option<PathBuf>,
+        /// vehicle speed, km/h (overrides run.speed_kmh)
+        #[arg(long)]
+        speed: Option<f64>,
+        /// output directory for history.csv, envelope.csv, summary.json
+        #[arg(long, default_value = "out/simulate")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -64,6 +75,7 @@ fn run(cli: Cli) -> Result<()> {
             out,
             shapes,
         } => cmd_modes(case, count, out, shapes),
+        Command::Simulate { case, speed, out } => cmd_simulate(case, speed, out),
     }
 }
 
@@ -151,5 +163,44 @@ fn cmd_modes(
             .collect();
         output::write_csv(&path, &header, &table)?;
     }
+    Ok(())
+}
+
+fn cmd_simulate(case: Option<PathBuf>, speed: Option<f64>, out: PathBuf) -> Result<()> {
+    let case = Case::load_or_seed(case.as_deref())?;
+    let sc = Scenario::from_case(&case, speed)?;
+    for w in &sc.warnings {
+        eprintln!("warning: {w}");
+    }
+    let start = std::time::Instant::now();
+    let res = sc.run()?;
+    let elapsed = start.elapsed();
+    let speed_kmh = sc.params.speed * 3.6;
+    output::write_all_atomic(&output::run_files(&out, speed_kmh, &res))?;
+    let mx = vbi::response::maxima(&res);
+    println!(
+        "{} at {speed_kmh} km/h on {}: {} elements, dt = {} s, {} steps in {:.3} s",
+        sc.vehicle.name(),
+        case.title.as_deref().unwrap_or(&case.source.name()),
+        sc.bridge.mesh.element_count(),
+        sc.params.dt,
+        res.times.len() - 1,
+        elapsed.as_secs_f64()
+    );
+    println!("last axle leaves at t = {:.4} s", res.t_exit);
+    let d = mx.deflection;
+    let m = mx.moment;
+    println!(
+        "y_maxmax = {:.6e} m at x = {} m, t = {:.4} s (c.g. at {:.3} m)",
+        d.value, d.x, d.t, d.x_cg
+    );
+    println!(
+        "M_maxmax = {:.6e} N m at x = {} m, t = {:.4} s (c.g. at {:.3} m)",
+        m.value, m.x, m.t, m.x_cg
+    );
+    if let Some(c) = res.contact_loss {
+        eprintln!("warning: tyre {} would leave the road (tensile contact force) first at t = {:.4} s, x = {:.3} m", c.axle + 1, c.t, c.x);
+    }
+    println!("wrote {}", out.display());
     Ok(())
 }

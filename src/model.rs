@@ -135,3 +135,129 @@ mod tests {
         assert!((m.mesh.sections[0].ei - 207e9 * 0.174).abs() < 1.0);
     }
 }
+
+/// Everything one crossing needs, built from a case: bridge, vehicle, road and run settings.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    pub bridge: BridgeModel,
+    pub vehicle: crate::vehicle::Vehicle,
+    pub road: crate::road::Road,
+    pub params: crate::coupled::RunParams,
+    /// non-fatal remarks for the user (e.g. Newmark parameters outside unconditional stability)
+    pub warnings: Vec<String>,
+}
+
+impl Scenario {
+    /// Build from a validated case; `speed_kmh` overrides `run.speed_kmh`.
+    pub fn from_case(case: &Case, speed_kmh: Option<f64>) -> Result<Scenario> {
+        use crate::error::VbiError;
+        let file = case.source.name();
+        let bridge = BridgeModel::from_case(case)?;
+        let vehicle = case.vehicle_model.clone().ok_or_else(|| {
+            VbiError::input(&file, "vehicle", "missing: a crossing needs a [vehicle] table, e.g. model = \"half-car\" with preset = \"seed-half-car\"")
+        })?;
+        let run = case.run.clone().unwrap_or_default();
+        let speed = speed_kmh.or(run.speed_kmh).unwrap_or(72.0);
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(VbiError::input(
+                &file,
+                "run.speed_kmh",
+                format!("= {speed}: expected a speed > 0 km/h"),
+            ));
+        }
+        let mesh = &bridge.mesh;
+        if let Some(mode) = mesh.rigid_body_mode() {
+            return Err(VbiError::input(
+                &file,
+                "bridge.supports",
+                format!("leave a rigid-body mode free: {mode}"),
+            ));
+        }
+        let built = vehicle.build(run.gravity.unwrap_or(9.81));
+        if matches!(vehicle, crate::vehicle::Vehicle::HalfCar(_)) && built.length() >= mesh.length()
+        {
+            return Err(VbiError::input(
+                &file,
+                "vehicle.b1",
+                format!(
+                    "the half-car's wheelbase b1 + b2 = {} m is not shorter than the bridge ({} m): the seed's contact stages (eq. 21) assume both axles fit on the deck",
+                    built.length(),
+                    mesh.length()
+                ),
+            ));
+        }
+        let deck = mesh.length();
+        let road = match &case.road {
+            None => crate::road::Road::Smooth,
+            Some(r) => match r.profile.as_str() {
+                "iso8608" => {
+                    let class = r
+                        .class
+                        .as_deref()
+                        .and_then(|c| c.chars().next())
+                        .unwrap_or('A');
+                    crate::road::Road::iso8608(class, r.seed.unwrap_or(1), deck).ok_or_else(
+                        || VbiError::input(&file, "road.class", "expected \"A\" to \"H\""),
+                    )?
+                }
+                "file" => crate::road::Road::from_csv(
+                    &case.source.resolve(r.path.as_deref().unwrap_or("")),
+                    deck,
+                )?,
+                _ => crate::road::Road::Smooth,
+            },
+        };
+        let probes = run.probes.clone().unwrap_or_else(|| mesh.span_midpoints());
+        for &x in &probes {
+            if mesh.locate(x).is_none() {
+                return Err(VbiError::input(
+                    &file,
+                    "run.probes",
+                    format!(
+                        "probe at {x} m is off the bridge ({} m to {} m)",
+                        mesh.start(),
+                        mesh.end()
+                    ),
+                ));
+            }
+        }
+        let params = crate::coupled::RunParams {
+            speed: speed / 3.6,
+            acceleration: run.acceleration.unwrap_or(0.0),
+            dt: run.dt.unwrap_or(1e-3),
+            beta: run.beta.unwrap_or(0.25),
+            gamma: run.gamma.unwrap_or(0.5),
+            after_exit: run.after_exit.unwrap_or(0.0),
+            gravity: run.gravity.unwrap_or(9.81),
+            probes,
+            convective: run.convective.unwrap_or(true),
+            record_energy: false,
+        };
+        params.validate().map_err(|e| match e {
+            VbiError::Input { key, message, .. } => VbiError::input(&file, &key, message),
+            other => other,
+        })?;
+        let mut warnings = Vec::new();
+        let nm = crate::newmark::Newmark::new(params.beta, params.gamma, params.dt)?;
+        if !nm.unconditionally_stable() {
+            warnings.push(format!(
+                "Newmark beta = {}, gamma = {} is only conditionally stable (unconditional needs gamma >= 0.5 and beta >= (gamma + 0.5)^2/4)",
+                params.beta, params.gamma
+            ));
+        }
+        Ok(Scenario {
+            bridge,
+            vehicle,
+            road,
+            params,
+            warnings,
+        })
+    }
+
+    /// Assemble and run the crossing.
+    pub fn run(&self) -> Result<crate::coupled::RunResult> {
+        let sys = self.bridge.assemble()?;
+        let veh = self.vehicle.build(self.params.gravity);
+        crate::coupled::simulate(&self.bridge.mesh, &sys, &veh, &self.road, &self.params)
+    }
+}

@@ -51,6 +51,132 @@ pub fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result
     })
 }
 
+/// Write several files so that either all appear complete or none does: each is rendered in
+/// memory, written under a temporary name, and renamed only once every write has succeeded.
+pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    let mut written: Vec<PathBuf> = Vec::new();
+    let cleanup = |w: &[PathBuf]| {
+        for p in w {
+            let _ = std::fs::remove_file(p);
+        }
+    };
+    for (path, bytes) in files {
+        if let Some(dir) = path.parent() {
+            if !dir.as_os_str().is_empty() {
+                std::fs::create_dir_all(dir).map_err(|e| VbiError::io(dir, e))?;
+            }
+        }
+        let tmp = temp_name(path);
+        if let Err(e) = std::fs::write(&tmp, bytes) {
+            cleanup(&written);
+            let _ = std::fs::remove_file(&tmp);
+            return Err(VbiError::io(path, e));
+        }
+        written.push(tmp);
+    }
+    for ((path, _), tmp) in files.iter().zip(&written) {
+        std::fs::rename(tmp, path).map_err(|e| VbiError::io(path, e))?;
+    }
+    Ok(())
+}
+
+/// Render a CSV table into bytes.
+pub fn csv_bytes(header: &[String], rows: impl Iterator<Item = Vec<String>>) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header).expect("writing to memory");
+    for r in rows {
+        w.write_record(&r).expect("writing to memory");
+    }
+    w.into_inner().expect("writing to memory")
+}
+
+/// The three files of `vbi simulate`: history.csv, envelope.csv, summary.json.
+pub fn run_files(
+    dir: &Path,
+    speed_kmh: f64,
+    res: &crate::coupled::RunResult,
+) -> Vec<(PathBuf, Vec<u8>)> {
+    let f = |v: f64| format!("{v:.9e}");
+    let mut header = vec!["t_s".to_string(), "x_front_m".to_string()];
+    for x in &res.probes {
+        header.push(format!("deflection_{x}_m"));
+        header.push(format!("moment_{x}_nm"));
+        header.push(format!("velocity_{x}_m_s"));
+        header.push(format!("acceleration_{x}_m_s2"));
+    }
+    header.extend(res.vehicle_names.iter().cloned());
+    header.extend((1..=res.contact_force.len()).map(|k| format!("contact_force_{k}_n")));
+    let history = csv_bytes(
+        &header,
+        (0..res.times.len()).map(|i| {
+            let mut r = vec![
+                format!("{:.6}", res.times[i]),
+                format!("{:.6}", res.x_front[i]),
+            ];
+            for k in 0..res.probes.len() {
+                r.push(f(res.probe_deflection[k][i]));
+                r.push(f(res.probe_moment[k][i]));
+                r.push(f(res.probe_velocity[k][i]));
+                r.push(f(res.probe_acceleration[k][i]));
+            }
+            r.extend(res.vehicle.iter().map(|v| f(v[i])));
+            r.extend(res.contact_force.iter().map(|v| f(v[i])));
+            r
+        }),
+    );
+    let env_header = [
+        "x_m",
+        "max_abs_deflection_m",
+        "t_deflection_s",
+        "max_abs_moment_nm",
+        "t_moment_s",
+    ]
+    .map(String::from);
+    let envelope = csv_bytes(
+        &env_header,
+        (0..res.nodes.len()).map(|i| {
+            vec![
+                format!("{}", res.nodes[i]),
+                f(res.max_abs_deflection[i]),
+                format!("{:.6}", res.t_deflection[i]),
+                f(res.max_abs_moment[i]),
+                format!("{:.6}", res.t_moment[i]),
+            ]
+        }),
+    );
+    let mx = crate::response::maxima(res);
+    let probes: Vec<serde_json::Value> = crate::response::probe_summary(res)
+        .iter()
+        .zip(&res.probes)
+        .map(|((ymin, t, m), x)| serde_json::json!({"x_m": x, "min_deflection_m": ymin, "t_min_deflection_s": t, "max_abs_moment_nm": m}))
+        .collect();
+    let loss = res
+        .contact_loss
+        .map(|c| serde_json::json!({"axle": c.axle + 1, "t_s": c.t, "x_m": c.x}));
+    let summary = serde_json::json!({
+        "speed_kmh": speed_kmh,
+        "dt_s": res.dt,
+        "steps": res.times.len() - 1,
+        "t_exit_s": res.t_exit,
+        "y_maxmax_m": mx.deflection.value,
+        "x_maxmax_m": mx.deflection.x,
+        "t_maxmax_s": mx.deflection.t,
+        "x_max_cg_m": mx.deflection.x_cg,
+        "m_maxmax_nm": mx.moment.value,
+        "x_m_maxmax_m": mx.moment.x,
+        "t_m_maxmax_s": mx.moment.t,
+        "x_m_max_cg_m": mx.moment.x_cg,
+        "contact_loss": loss,
+        "probes": probes,
+    });
+    let json = serde_json::to_vec_pretty(&summary).expect("serialising a JSON value");
+    vec![
+        (dir.join("history.csv"), history),
+        (dir.join("envelope.csv"), envelope),
+        (dir.join("summary.json"), json),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -133,3 +133,103 @@ fn usage_errors_exit_2() {
     assert_eq!(vbi(&["nonsense"]).0, 2);
     assert_eq!(vbi(&["modes", "/no/such/case.toml"]).0, 2);
 }
+
+#[test]
+fn simulate_writes_history_envelope_and_summary() {
+    let d = scratch("sim");
+    let out = d.join("run");
+    let (code, stdout, stderr) =
+        vbi(&["simulate", "--speed", "88", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("y_maxmax"), "{stdout}");
+    let h = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let head = h.lines().next().unwrap();
+    for col in [
+        "t_s",
+        "x_front_m",
+        "deflection_50_m",
+        "moment_50_nm",
+        "body_bounce_m",
+        "driver_bounce_m",
+        "contact_force_1_n",
+        "contact_force_2_n",
+    ] {
+        assert!(head.split(',').any(|c| c == col), "{col} missing in {head}");
+    }
+    let e = std::fs::read_to_string(out.join("envelope.csv")).unwrap();
+    assert!(e.starts_with("x_m,max_abs_deflection_m,t_deflection_s,max_abs_moment_nm,t_moment_s"));
+    assert_eq!(e.lines().count(), 102);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "speed_kmh",
+        "dt_s",
+        "steps",
+        "t_exit_s",
+        "y_maxmax_m",
+        "x_maxmax_m",
+        "t_maxmax_s",
+        "x_max_cg_m",
+        "m_maxmax_nm",
+        "x_m_maxmax_m",
+        "t_m_maxmax_s",
+        "x_m_max_cg_m",
+        "contact_loss",
+        "probes",
+    ] {
+        assert!(s.get(key).is_some(), "{key} missing");
+    }
+    assert_eq!(s["speed_kmh"], 88.0);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn bad_runs_exit_2_and_write_nothing() {
+    let d = scratch("badrun");
+    let seed = "[bridge]\nspans = [100.0]\nsupports = [\"pinned\", \"pinned\"]\nE = 207e9\nI = 0.174\nmass_per_length = 20000.0\nelements_per_span = 20\n[vehicle]\nmodel = \"half-car\"\npreset = \"seed-half-car\"\n[run]\nspeed_kmh = 72.0\ndt = 0.001\n";
+    let cases = [
+        (
+            "long",
+            seed.replace("spans = [100.0]", "spans = [2.5]"),
+            "b1",
+        ),
+        (
+            "speed",
+            seed.replace("speed_kmh = 72.0", "speed_kmh = -5.0"),
+            "run.speed_kmh",
+        ),
+        ("dt", seed.replace("dt = 0.001", "dt = 0.0"), "run.dt"),
+        (
+            "model",
+            seed.replace("\"half-car\"", "\"tricycle\""),
+            "vehicle.model",
+        ),
+        (
+            "key",
+            seed.replace(
+                "preset = \"seed-half-car\"",
+                "preset = \"seed-half-car\"\nms2 = 3.0",
+            ),
+            "ms2",
+        ),
+    ];
+    for (name, text, key) in cases {
+        let path = d.join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = d.join(format!("out-{name}"));
+        let (code, _, stderr) = vbi(&[
+            "simulate",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{name}: {stderr}");
+        assert!(stderr.contains(key), "{name}: {stderr}");
+        assert!(!out.exists(), "{name}: output directory created");
+    }
+    let out = d.join("out-flag");
+    let (code, _, stderr) = vbi(&["simulate", "--speed", "0", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}

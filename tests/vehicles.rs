@@ -1,0 +1,179 @@
+//! Coupled crossings: the seed case end to end, the crossing time, and the limits that tie the
+//! vehicle models to each other (each limit exercises a different contact path).
+
+use vbi::assembly::BridgeSystem;
+use vbi::case::Case;
+use vbi::coupled::{simulate, RunParams, RunResult};
+use vbi::mesh::{Mesh, Section};
+use vbi::model::Scenario;
+use vbi::road::Road;
+use vbi::support::Support;
+use vbi::vehicle::{HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle};
+
+fn bridge() -> (Mesh, BridgeSystem) {
+    let sec = Section {
+        ei: 207e9 * 0.174,
+        mass: 20_000.0,
+        damping: 1750.0,
+    };
+    let mesh = Mesh::uniform(&[100.0], &[Support::Pinned, Support::Pinned], sec, 50);
+    let sys = BridgeSystem::assemble(&mesh);
+    (mesh, sys)
+}
+
+fn cross(v: &Vehicle, speed: f64, dt: f64) -> RunResult {
+    let (mesh, sys) = bridge();
+    let p = RunParams {
+        speed,
+        dt,
+        probes: vec![50.0],
+        ..Default::default()
+    };
+    simulate(&mesh, &sys, &v.build(9.81), &Road::Smooth, &p).unwrap()
+}
+
+fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
+    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
+    (num / b.iter().map(|y| y * y).sum::<f64>()).sqrt()
+}
+
+#[test]
+fn seed_crossings_last_l_plus_wheelbase_over_v() {
+    // seed §5: 6.6, 5.1 and 4.2 s at 56, 72 and 88 km/h = (100 + 1.271 + 1.716)/V
+    for (kmh, paper) in [(56.0, 6.6), (72.0, 5.1), (88.0, 4.2)] {
+        let sc = Scenario::from_case(&Case::seed(), Some(kmh)).unwrap();
+        let r = sc.run().unwrap();
+        let exact = (100.0 + 1.271 + 1.716) / (kmh / 3.6);
+        assert!((r.t_exit - exact).abs() < 1e-12);
+        assert!(
+            (r.t_exit - paper).abs() < 0.05,
+            "{kmh} km/h: {} s vs the paper's {paper} s",
+            r.t_exit
+        );
+        assert_eq!(r.times.len() - 1, (exact / 1e-3).ceil() as usize);
+        assert!(r.contact_loss.is_none());
+        // both tyres carry their static loads (seed eq. 10) before the vehicle reaches the bridge
+        let h = HalfCar::seed().static_axle_loads(9.81);
+        assert!(
+            (r.contact_force[0][0] - h[0]).abs() < 1e-9
+                && (r.contact_force[1][0] - h[1]).abs() < 1e-9
+        );
+    }
+}
+
+#[test]
+fn a_soft_sprung_mass_acts_as_a_moving_force() {
+    // spring frequency 0.05 Hz ≪ bridge 0.21 Hz: the mass barely moves, the wheel load stays mg
+    let m = 5000.0;
+    let k = m * (2.0 * std::f64::consts::PI * 0.05f64).powi(2);
+    let sprung = cross(
+        &Vehicle::SprungMass(SprungMass {
+            mass: m,
+            stiffness: k,
+            damping: 0.0,
+        }),
+        20.0,
+        1e-3,
+    );
+    let force = cross(
+        &Vehicle::MovingForce(MovingForce {
+            loads: vec![m * 9.81],
+            offsets: vec![0.0],
+        }),
+        20.0,
+        1e-3,
+    );
+    let e = rel_l2(&sprung.probe_deflection[0], &force.probe_deflection[0]);
+    assert!(e < 2e-2, "{e}");
+}
+
+#[test]
+fn a_stiff_sprung_mass_acts_as_a_moving_mass() {
+    // spring frequency 30 Hz ≫ bridge modes that matter: the mass follows the road point
+    let m = 2.0e5; // heavy enough that inertia matters (10 % of the bridge)
+    let k = m * (2.0 * std::f64::consts::PI * 30.0f64).powi(2);
+    let sprung = cross(
+        &Vehicle::SprungMass(SprungMass {
+            mass: m,
+            stiffness: k,
+            damping: 0.0,
+        }),
+        20.0,
+        5e-4,
+    );
+    let rigid = cross(
+        &Vehicle::MovingMass(MovingMass {
+            masses: vec![m],
+            offsets: vec![0.0],
+        }),
+        20.0,
+        5e-4,
+    );
+    let force = cross(
+        &Vehicle::MovingForce(MovingForce {
+            loads: vec![m * 9.81],
+            offsets: vec![0.0],
+        }),
+        20.0,
+        5e-4,
+    );
+    let e_mass = rel_l2(&sprung.probe_deflection[0], &rigid.probe_deflection[0]);
+    let e_force = rel_l2(&rigid.probe_deflection[0], &force.probe_deflection[0]);
+    assert!(e_mass < 5e-3, "sprung vs rigid mass {e_mass}");
+    assert!(
+        e_force > 10.0 * e_mass,
+        "inertia must matter here: {e_force}"
+    );
+}
+
+#[test]
+fn a_light_moving_mass_acts_as_a_moving_force() {
+    let m = 10.0;
+    let rigid = cross(
+        &Vehicle::MovingMass(MovingMass {
+            masses: vec![m],
+            offsets: vec![0.0],
+        }),
+        25.0,
+        1e-3,
+    );
+    let force = cross(
+        &Vehicle::MovingForce(MovingForce {
+            loads: vec![m * 9.81],
+            offsets: vec![0.0],
+        }),
+        25.0,
+        1e-3,
+    );
+    assert!(rel_l2(&rigid.probe_deflection[0], &force.probe_deflection[0]) < 1e-4);
+}
+
+#[test]
+fn quarter_car_and_half_car_carry_the_same_weight() {
+    let q = cross(&Vehicle::QuarterCar(QuarterCar::seed()), 20.0, 1e-3);
+    let h = cross(&Vehicle::HalfCar(HalfCar::seed()), 20.0, 1e-3);
+    let total = |r: &RunResult, i: usize| r.contact_force.iter().map(|c| c[i]).sum::<f64>();
+    let w = 2171.95 * 9.81; // ms + mt1 + mt2 + mp1 + mp2 of seed §5
+    assert!((total(&q, 0) - w).abs() < 1e-6 && (total(&h, 0) - w).abs() < 1e-6);
+    // the seed's Figs. 9–10: same order of midspan deflection, visibly different histories
+    let (yq, yh) = (&q.probe_deflection[0], &h.probe_deflection[0]);
+    let peak = |y: &[f64]| y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!((peak(yq) / peak(yh) - 1.0).abs() < 0.2);
+}
+
+#[test]
+fn the_convective_term_changes_the_tyre_damping_force_only() {
+    let (mesh, sys) = bridge();
+    let v = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let mut p = RunParams {
+        speed: 25.0,
+        probes: vec![50.0],
+        ..Default::default()
+    };
+    let with = simulate(&mesh, &sys, &v, &Road::Smooth, &p).unwrap();
+    p.convective = false;
+    let without = simulate(&mesh, &sys, &v, &Road::Smooth, &p).unwrap();
+    let e = rel_l2(&without.probe_deflection[0], &with.probe_deflection[0]);
+    // c_t = 14.6 N s/m is tiny, so the term is small but not zero
+    assert!(e > 0.0 && e < 1e-3, "{e}");
+}
