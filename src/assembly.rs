@@ -122,13 +122,28 @@ impl BridgeSystem {
                 .expect("entry outside the assembled pattern")
     }
 
-    /// `out = A x` for a value array `a` over the pattern; allocates nothing.
+    /// `out = A x` for a value array `a` over the pattern; allocates nothing. The matrices are
+    /// symmetric, so column i holds row i and each output is a gathered dot product.
     pub fn matvec(&self, a: &[f64], x: &[f64], out: &mut [f64]) {
-        out.iter_mut().for_each(|o| *o = 0.0);
-        for (j, &xj) in x.iter().enumerate() {
-            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
-                out[self.row_idx[p]] += a[p] * xj;
+        for (i, o) in out.iter_mut().enumerate() {
+            let r = self.col_ptr[i]..self.col_ptr[i + 1];
+            *o = self.row_idx[r.clone()]
+                .iter()
+                .zip(&a[r])
+                .map(|(&j, &v)| v * x[j])
+                .sum();
+        }
+    }
+
+    /// `out = A x + B y` in one pass over the pattern (the Newmark right-hand side M ÿ* + C ẏ*).
+    pub fn matvec2(&self, a: &[f64], x: &[f64], b: &[f64], y: &[f64], out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            let r = self.col_ptr[i]..self.col_ptr[i + 1];
+            let mut s = 0.0;
+            for ((&j, &av), &bv) in self.row_idx[r.clone()].iter().zip(&a[r.clone()]).zip(&b[r]) {
+                s += av * x[j] + bv * y[j];
             }
+            *o = s;
         }
     }
 

@@ -460,11 +460,8 @@ pub fn simulate(
         nm.predict(&y[..n], &yd[..n], &ydd[..n], &mut yds[..n], &mut ydds[..n]);
         nm.predict(&z, &zd, &zdd, &mut zds, &mut zdds);
         // bridge right-hand side −(M ÿ* + C ẏ*)
-        sys.matvec(&sys.m, &ydds[..n], &mut rb);
-        sys.matvec(&sys.c, &yds[..n], &mut tmp);
-        for i in 0..n {
-            rb[i] = -(rb[i] + tmp[i]);
-        }
+        sys.matvec2(&sys.m, &ydds[..n], &sys.c, &yds[..n], &mut rb);
+        rb.iter_mut().for_each(|v| *v = -*v);
         // vehicle right-hand side −(M_v z̈* + C_v ż*)
         for i in 0..nv {
             let mut s = 0.0;
