@@ -114,6 +114,8 @@ pub struct RunResult {
     pub probe_velocity: Vec<Vec<f64>>,
     pub probe_acceleration: Vec<Vec<f64>>,
     pub probe_moment: Vec<Vec<f64>>,
+    /// shear V = dM/dx = −EI y''' (element value; averaged on a node), N
+    pub probe_shear: Vec<Vec<f64>>,
     /// [dof][step]
     pub vehicle: Vec<Vec<f64>>,
     pub vehicle_names: Vec<String>,
@@ -135,8 +137,9 @@ pub struct RunResult {
     pub dt: f64,
 }
 
-/// One element's share of a probe reading: padded DOFs, N for w, −EI N''/count for M, 1/count.
-type ProbePart = (usize, [usize; 4], [f64; 4], [f64; 4], f64);
+/// One element's share of a probe reading: padded DOFs, N for w, −EI N''/count for M,
+/// −EI N'''/count for the shear V = dM/dx, 1/count.
+type ProbePart = (usize, [usize; 4], [f64; 4], [f64; 4], [f64; 4], f64);
 
 /// Where a probe reads the field: elements, weights on their DOFs for w and for w''.
 #[derive(Debug, Clone)]
@@ -169,11 +172,13 @@ impl Probe {
             .map(|(e, s)| {
                 let sh = element::shape(s, mesh.element_length(e));
                 let ei = mesh.sections[e].ei;
+                let v3 = element::third_derivative(mesh.element_length(e)).map(|v| -ei * v * w);
                 (
                     e,
                     sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
                     sh.n,
                     sh.ddn.map(|v| -ei * v * w),
+                    v3,
                     w,
                 )
             })
@@ -181,19 +186,20 @@ impl Probe {
         Some(Probe { parts })
     }
 
+    /// (deflection, bending moment, shear force) at the probe.
     #[inline]
-    fn read(&self, u: &[f64]) -> (f64, f64) {
-        let mut w = 0.0;
-        let mut m = 0.0;
-        for (_, d, n, b, f) in &self.parts {
+    fn read(&self, u: &[f64]) -> (f64, f64, f64) {
+        let (mut w, mut m, mut v) = (0.0, 0.0, 0.0);
+        for (_, d, n, b, c, f) in &self.parts {
             let mut ww = 0.0;
             for k in 0..4 {
                 ww += n[k] * u[d[k]];
                 m += b[k] * u[d[k]];
+                v += c[k] * u[d[k]];
             }
             w += f * ww;
         }
-        (w, m)
+        (w, m, v)
     }
 }
 
@@ -340,6 +346,7 @@ pub fn simulate(
         probe_velocity: series(np),
         probe_acceleration: series(np),
         probe_moment: series(np),
+        probe_shear: series(np),
         vehicle: series(nv),
         vehicle_names: vehicle.dof_names.clone(),
         contact_force: series(na),
@@ -390,9 +397,10 @@ pub fn simulate(
         res.times.push(t);
         res.x_front.push(xf);
         for (k, p) in probes.iter().enumerate() {
-            let (w, m) = p.read(y);
+            let (w, m, v) = p.read(y);
             res.probe_deflection[k].push(w);
             res.probe_moment[k].push(m);
+            res.probe_shear[k].push(v);
             res.probe_velocity[k].push(p.read(yd).0);
             res.probe_acceleration[k].push(p.read(ydd).0);
         }

@@ -101,6 +101,7 @@ pub fn run_files(
     for x in &res.probes {
         header.push(format!("deflection_{x}_m"));
         header.push(format!("moment_{x}_nm"));
+        header.push(format!("shear_{x}_n"));
         header.push(format!("velocity_{x}_m_s"));
         header.push(format!("acceleration_{x}_m_s2"));
     }
@@ -116,6 +117,7 @@ pub fn run_files(
             for k in 0..res.probes.len() {
                 r.push(f(res.probe_deflection[k][i]));
                 r.push(f(res.probe_moment[k][i]));
+                r.push(f(res.probe_shear[k][i]));
                 r.push(f(res.probe_velocity[k][i]));
                 r.push(f(res.probe_acceleration[k][i]));
             }

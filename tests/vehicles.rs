@@ -177,3 +177,55 @@ fn the_convective_term_changes_the_tyre_damping_force_only() {
     // c_t = 14.6 N s/m is tiny, so the term is small but not zero
     assert!(e > 0.0 && e < 1e-3, "{e}");
 }
+
+#[test]
+fn probe_shear_is_half_the_load_beside_a_slow_central_load() {
+    // static limit: left of a point load P at midspan, V = dM/dx with M = −EI y'' = P x/2 · (−1)
+    let (mesh, sys) = bridge();
+    let p = 1e5;
+    let v = Vehicle::MovingForce(MovingForce {
+        loads: vec![p],
+        offsets: vec![0.0],
+    })
+    .build(9.81);
+    let params = RunParams {
+        speed: 0.05,
+        dt: 0.1,
+        probes: vec![45.0],
+        ..Default::default()
+    };
+    let r = simulate(&mesh, &sys, &v, &Road::Smooth, &params).unwrap();
+    // load at x = 50 m (t = 1000 s): shear left of it is −P/2 in the seed's sign convention
+    let k = r
+        .times
+        .iter()
+        .position(|&t| (t - 1000.0).abs() < 1e-6)
+        .unwrap();
+    assert!(
+        (r.probe_shear[0][k] + p / 2.0).abs() < 5e-3 * p,
+        "{}",
+        r.probe_shear[0][k]
+    );
+}
+
+#[test]
+fn a_very_rough_road_reports_tyre_lift_off() {
+    let (mesh, sys) = bridge();
+    let v = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let road = Road::iso8608('H', 3, 100.0).unwrap();
+    let p = RunParams {
+        speed: 30.0,
+        probes: vec![50.0],
+        ..Default::default()
+    };
+    let r = simulate(&mesh, &sys, &v, &road, &p).unwrap();
+    let loss = r.contact_loss.expect("class H at 108 km/h lifts a tyre");
+    let k = (loss.t / p.dt).round() as usize;
+    assert!(r.contact_force[loss.axle][k] < 0.0);
+    assert!(r.contact_force[loss.axle][..k].iter().all(|&f| f >= 0.0));
+    // a smooth road keeps both tyres pressed at the same speed
+    assert!(simulate(&mesh, &sys, &v, &Road::Smooth, &p)
+        .unwrap()
+        .contact_loss
+        .is_none());
+}
