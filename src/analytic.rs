@@ -72,6 +72,26 @@ fn unit_mode(beam: &HingedBeam, j: usize, v: f64, tau: f64) -> (f64, f64) {
     (q, qd)
 }
 
+/// Σⱼ Σₖ Pₖ qⱼ(t − oₖ/v) · factor(j): the modal superposition behind both results below.
+fn superpose(
+    beam: &HingedBeam,
+    loads: &[f64],
+    offsets: &[f64],
+    v: f64,
+    modes: usize,
+    t: f64,
+    factor: impl Fn(usize) -> f64,
+) -> f64 {
+    let mut sum = 0.0;
+    for j in 1..=modes {
+        let f = factor(j);
+        for (p, o) in loads.iter().zip(offsets) {
+            sum += p * unit_mode(beam, j, v, t - o / v).0 * f;
+        }
+    }
+    sum
+}
+
 /// Deflection y(x, t) under loads `loads[k]` (N, downward) at `offsets[k]` behind the first,
 /// which enters at x = 0 at t = 0, summed over `modes` modes.
 pub fn moving_forces_deflection(
@@ -83,17 +103,12 @@ pub fn moving_forces_deflection(
     x: f64,
     t: f64,
 ) -> f64 {
-    let mut y = 0.0;
-    for j in 1..=modes {
-        let shape = (j as f64 * PI * x / beam.length).sin();
-        for (p, o) in loads.iter().zip(offsets) {
-            y += p * unit_mode(beam, j, v, t - o / v).0 * shape;
-        }
-    }
-    y
+    superpose(beam, loads, offsets, v, modes, t, |j| {
+        (j as f64 * PI * x / beam.length).sin()
+    })
 }
 
-/// Bending moment M = −EI y'' at (x, t), same loads.
+/// Bending moment M = −EI y'' at (x, t), same loads: y'' = −k² q sin(kx) ⇒ M = EI k² q sin(kx).
 pub fn moving_forces_moment(
     beam: &HingedBeam,
     loads: &[f64],
@@ -103,16 +118,10 @@ pub fn moving_forces_moment(
     x: f64,
     t: f64,
 ) -> f64 {
-    let mut m = 0.0;
-    for j in 1..=modes {
+    superpose(beam, loads, offsets, v, modes, t, |j| {
         let k = j as f64 * PI / beam.length;
-        let shape = (k * x).sin();
-        for (p, o) in loads.iter().zip(offsets) {
-            // y'' = −k² q sin(kx) ⇒ M = EI k² q sin(kx)
-            m += beam.ei * k * k * p * unit_mode(beam, j, v, t - o / v).0 * shape;
-        }
-    }
-    m
+        beam.ei * k * k * (k * x).sin()
+    })
 }
 
 #[cfg(test)]

@@ -15,8 +15,33 @@ pub struct MovingForce {
     pub offsets: Vec<f64>,
 }
 
-fn first_only() -> Vec<f64> {
+pub(crate) fn first_only() -> Vec<f64> {
     vec![0.0]
+}
+
+/// A DOF-free vehicle of axles at `offsets`, one per value (load or mass); the c.g. is the
+/// value-weighted mean offset.
+pub(crate) fn axle_train(
+    values: &[f64],
+    offsets: &[f64],
+    total_mass: f64,
+    axle: impl Fn(f64, f64) -> Axle,
+) -> VehicleSystem {
+    let sum: f64 = values.iter().sum();
+    let cg = values.iter().zip(offsets).map(|(v, o)| v * o).sum::<f64>() / sum;
+    VehicleSystem {
+        dof_names: vec![],
+        mass: DMatrix::zeros(0, 0),
+        damping: DMatrix::zeros(0, 0),
+        stiffness: DMatrix::zeros(0, 0),
+        axles: values
+            .iter()
+            .zip(offsets)
+            .map(|(&v, &o)| axle(v, o))
+            .collect(),
+        cg_offset: cg,
+        total_mass,
+    }
 }
 
 /// Shared checks of an axle list: same length as the offsets, offsets from 0, non-decreasing.
@@ -79,30 +104,10 @@ impl VehicleModel for MovingForce {
 
     fn build(&self, g: f64) -> VehicleSystem {
         let total: f64 = self.loads.iter().sum();
-        let cg = self
-            .loads
-            .iter()
-            .zip(&self.offsets)
-            .map(|(p, o)| p * o)
-            .sum::<f64>()
-            / total;
-        VehicleSystem {
-            dof_names: vec![],
-            mass: DMatrix::zeros(0, 0),
-            damping: DMatrix::zeros(0, 0),
-            stiffness: DMatrix::zeros(0, 0),
-            axles: self
-                .loads
-                .iter()
-                .zip(&self.offsets)
-                .map(|(&p, &o)| Axle {
-                    offset: o,
-                    contact: Contact::Force,
-                    static_load: p,
-                })
-                .collect(),
-            cg_offset: cg,
-            total_mass: total / g,
-        }
+        axle_train(&self.loads, &self.offsets, total / g, |p, o| Axle {
+            offset: o,
+            contact: Contact::Force,
+            static_load: p,
+        })
     }
 }
