@@ -4,8 +4,8 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vbi::case::Case;
-use vbi::error::Result;
-use vbi::model::{BridgeModel, Scenario};
+use vbi::error::{Result, VbiError};
+use vbi::model::{BridgeModel, Method, Scenario};
 use vbi::modes::{self, ModeParams};
 use vbi::output;
 
@@ -46,6 +46,12 @@ enum Command {
         /// output directory for history.csv, envelope.csv, summary.json
         #[arg(long, default_value = "out/simulate")]
         out: PathBuf,
+        /// fe (finite elements, Newmark) or modal (the seed's Galerkin method)
+        #[arg(long, default_value = "fe")]
+        method: String,
+        /// number of assumed modes for --method modal (the seed used 4)
+        #[arg(long, default_value_t = 4)]
+        modes: usize,
     },
 }
 
@@ -75,7 +81,13 @@ fn run(cli: Cli) -> Result<()> {
             out,
             shapes,
         } => cmd_modes(case, count, out, shapes),
-        Command::Simulate { case, speed, out } => cmd_simulate(case, speed, out),
+        Command::Simulate {
+            case,
+            speed,
+            out,
+            method,
+            modes,
+        } => cmd_simulate(case, speed, out, parse_method(&method, modes)?),
     }
 }
 
@@ -166,22 +178,39 @@ fn cmd_modes(
     Ok(())
 }
 
-fn cmd_simulate(case: Option<PathBuf>, speed: Option<f64>, out: PathBuf) -> Result<()> {
+fn parse_method(method: &str, modes: usize) -> Result<Method> {
+    match method {
+        "fe" => Ok(Method::Fe),
+        "modal" if modes >= 1 => Ok(Method::Modal { modes }),
+        "modal" => Err(VbiError::Usage("--modes must be at least 1".into())),
+        other => Err(VbiError::Usage(format!(
+            "--method {other}: expected fe or modal"
+        ))),
+    }
+}
+
+fn cmd_simulate(
+    case: Option<PathBuf>,
+    speed: Option<f64>,
+    out: PathBuf,
+    method: Method,
+) -> Result<()> {
     let case = Case::load_or_seed(case.as_deref())?;
     let sc = Scenario::from_case(&case, speed)?;
     for w in &sc.warnings {
         eprintln!("warning: {w}");
     }
     let start = std::time::Instant::now();
-    let res = sc.run()?;
+    let res = sc.run_with(method)?;
     let elapsed = start.elapsed();
     let speed_kmh = sc.params.speed * 3.6;
     output::write_all_atomic(&output::run_files(&out, speed_kmh, &res))?;
     let mx = vbi::response::maxima(&res);
     println!(
-        "{} at {speed_kmh} km/h on {}: {} elements, dt = {} s, {} steps in {:.3} s",
+        "{} at {speed_kmh} km/h on {}, {}: {} elements, dt = {} s, {} steps in {:.3} s",
         sc.vehicle.name(),
         case.title.as_deref().unwrap_or(&case.source.name()),
+        method.name(),
         sc.bridge.mesh.element_count(),
         sc.params.dt,
         res.times.len() - 1,

@@ -136,6 +136,24 @@ mod tests {
     }
 }
 
+/// How a crossing is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Hermite finite elements and Newmark-β
+    Fe,
+    /// the seed's assumed-modes Galerkin method with `modes` modes, Dormand–Prince 5(4)
+    Modal { modes: usize },
+}
+
+impl Method {
+    pub fn name(&self) -> String {
+        match self {
+            Method::Fe => "fe".into(),
+            Method::Modal { modes } => format!("modal ({modes} modes)"),
+        }
+    }
+}
+
 /// Everything one crossing needs, built from a case: bridge, vehicle, road and run settings.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -254,7 +272,26 @@ impl Scenario {
         })
     }
 
-    /// Assemble and run the crossing.
+    /// Run the crossing with the chosen method.
+    pub fn run_with(&self, method: Method) -> Result<crate::coupled::RunResult> {
+        match method {
+            Method::Fe => self.run(),
+            Method::Modal { modes } => {
+                let basis = crate::modal::ModalBasis::for_mesh(&self.bridge.mesh, modes)?;
+                let veh = self.vehicle.build(self.params.gravity);
+                crate::modal::simulate_modal(
+                    &self.bridge.mesh,
+                    &basis,
+                    &veh,
+                    &self.road,
+                    &self.params,
+                    Default::default(),
+                )
+            }
+        }
+    }
+
+    /// Assemble and run the crossing with finite elements.
     pub fn run(&self) -> Result<crate::coupled::RunResult> {
         let sys = self.bridge.assemble()?;
         let veh = self.vehicle.build(self.params.gravity);
