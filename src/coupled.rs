@@ -39,6 +39,9 @@ pub struct RunParams {
     pub convective: bool,
     /// record the bridge's mechanical energy ½ẏᵀMẏ + ½yᵀKy every step
     pub record_energy: bool,
+    /// keep the nodal deflection and moment fields every this many steps (0: never), for
+    /// waterfall figures
+    pub snapshot_every: usize,
 }
 
 impl Default for RunParams {
@@ -54,6 +57,7 @@ impl Default for RunParams {
             probes: vec![],
             convective: true,
             record_energy: false,
+            snapshot_every: 0,
         }
     }
 }
@@ -131,6 +135,10 @@ pub struct RunResult {
     pub deflection_max_x: Vec<(f64, f64)>,
     pub moment_max_x: Vec<(f64, f64)>,
     pub energy: Vec<f64>,
+    /// field snapshots: times, and per snapshot the nodal deflections and moments
+    pub snapshot_times: Vec<f64>,
+    pub snapshot_deflection: Vec<Vec<f64>>,
+    pub snapshot_moment: Vec<Vec<f64>>,
     pub contact_loss: Option<ContactLoss>,
     pub t_exit: f64,
     pub cg_offset: f64,
@@ -333,6 +341,9 @@ pub fn simulate(
         .collect::<Result<_>>()?;
     let np = probes.len();
     let cap = steps + 1;
+    let n_snap = steps
+        .checked_div(params.snapshot_every)
+        .map_or(0, |k| k + 1);
     let series = |k: usize| {
         (0..k)
             .map(|_| Vec::with_capacity(cap))
@@ -358,6 +369,13 @@ pub fn simulate(
         deflection_max_x: Vec::with_capacity(cap),
         moment_max_x: Vec::with_capacity(cap),
         energy: Vec::with_capacity(if params.record_energy { cap } else { 0 }),
+        snapshot_times: Vec::with_capacity(n_snap),
+        snapshot_deflection: (0..n_snap)
+            .map(|_| Vec::with_capacity(mesh.nodes.len()))
+            .collect(),
+        snapshot_moment: (0..n_snap)
+            .map(|_| Vec::with_capacity(mesh.nodes.len()))
+            .collect(),
         contact_loss: None,
         t_exit,
         cg_offset: vehicle.cg_offset,
@@ -450,6 +468,12 @@ pub fn simulate(
         }
         res.deflection_max_x.push((ymax, yx));
         res.moment_max_x.push((mmax, mx));
+        if params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every) {
+            let k = res.snapshot_times.len();
+            res.snapshot_times.push(t);
+            res.snapshot_deflection[k].extend(node_w.iter().map(|&d| y[d]));
+            res.snapshot_moment[k].extend_from_slice(&node_moment);
+        }
         Ok(())
     };
     let mut forces = vec![0.0; na];

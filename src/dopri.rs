@@ -114,7 +114,7 @@ impl Dopri {
             self.fsal_valid = true;
         }
         if self.h <= 0.0 {
-            self.h = (t1 - t0).min(1e-3).max(1e-9);
+            self.h = (t1 - t0).clamp(1e-9, 1e-3);
         }
         let mut steps = 0;
         while t < t1 {

@@ -1,6 +1,7 @@
 //! The `vbi` command line: parses arguments, calls the library, prints. No physics here.
 
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vbi::case::Case;
@@ -8,6 +9,7 @@ use vbi::error::{Result, VbiError};
 use vbi::model::{BridgeModel, Method, Scenario};
 use vbi::modes::{self, ModeParams};
 use vbi::output;
+use vbi::sweep::SweepParams;
 
 #[derive(Parser)]
 #[command(
@@ -53,6 +55,32 @@ enum Command {
         #[arg(long, default_value_t = 4)]
         modes: usize,
     },
+    /// The seed's critical-speed search: maxima over a speed grid, refined to 0.1 km/h, and figures
+    Sweep {
+        /// case file (TOML); default: the seed bridge and half-car
+        case: Option<PathBuf>,
+        /// lowest speed, km/h
+        #[arg(long, default_value_t = 40.0)]
+        from: f64,
+        /// highest speed, km/h
+        #[arg(long, default_value_t = 120.0)]
+        to: f64,
+        /// grid step, km/h
+        #[arg(long, default_value_t = 1.0)]
+        step: f64,
+        /// fe or modal
+        #[arg(long, default_value = "fe")]
+        method: String,
+        /// assumed modes for --method modal
+        #[arg(long, default_value_t = 4)]
+        modes: usize,
+        /// output directory for sweep.csv, summary.json and the figures
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+        /// skip the figures
+        #[arg(long)]
+        no_plots: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -88,6 +116,24 @@ fn run(cli: Cli) -> Result<()> {
             method,
             modes,
         } => cmd_simulate(case, speed, out, parse_method(&method, modes)?),
+        Command::Sweep {
+            case,
+            from,
+            to,
+            step,
+            method,
+            modes,
+            out,
+            no_plots,
+        } => {
+            let params = SweepParams {
+                from_kmh: from,
+                to_kmh: to,
+                step_kmh: step,
+                ..Default::default()
+            };
+            cmd_sweep(case, params, parse_method(&method, modes)?, out, no_plots)
+        }
     }
 }
 
@@ -231,5 +277,56 @@ fn cmd_simulate(
         eprintln!("warning: tyre {} would leave the road (tensile contact force) first at t = {:.4} s, x = {:.3} m", c.axle + 1, c.t, c.x);
     }
     println!("wrote {}", out.display());
+    Ok(())
+}
+
+fn cmd_sweep(
+    case: Option<PathBuf>,
+    params: SweepParams,
+    method: Method,
+    out: PathBuf,
+    no_plots: bool,
+) -> Result<()> {
+    params.validate()?;
+    let case = Case::load_or_seed(case.as_deref())?;
+    let sc = Scenario::from_case(&case, None)?;
+    for w in &sc.warnings {
+        eprintln!("warning: {w}");
+    }
+    let start = std::time::Instant::now();
+    let n = params.speeds().len() as u64;
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(n)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let res = vbi::sweep::sweep(&sc, method, &params, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    output::write_all_atomic(&output::sweep_files(&out, &method.name(), &res))?;
+    let figures = if no_plots {
+        vec![]
+    } else {
+        vbi::figures::sweep_figures(&sc, method, &res, &out)?
+    };
+    let (d, m) = (res.deflection, res.moment);
+    println!(
+        "{} over {}..{} km/h (step {}), {}: {} runs in {:.2} s",
+        sc.vehicle.name(),
+        params.from_kmh,
+        params.to_kmh,
+        params.step_kmh,
+        method.name(),
+        res.runs,
+        start.elapsed().as_secs_f64()
+    );
+    println!(
+        "critical speed for deflection: {:.1} km/h  y_maxmax = {:.6e} m at x = {} m, t = {:.4} s, c.g. at {:.3} m",
+        d.speed_kmh, d.at.deflection.value, d.at.deflection.x, d.at.deflection.t, d.at.deflection.x_cg
+    );
+    println!(
+        "critical speed for moment:     {:.1} km/h  M_maxmax = {:.6e} N m at x = {} m, t = {:.4} s, c.g. at {:.3} m",
+        m.speed_kmh, m.at.moment.value, m.at.moment.x, m.at.moment.t, m.at.moment.x_cg
+    );
+    println!("wrote {} ({} figures)", out.display(), figures.len());
     Ok(())
 }

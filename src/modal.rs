@@ -320,6 +320,9 @@ pub fn simulate_modal(
         deflection_max_x: Vec::with_capacity(cap),
         moment_max_x: Vec::with_capacity(cap),
         energy: vec![],
+        snapshot_times: vec![],
+        snapshot_deflection: vec![],
+        snapshot_moment: vec![],
         contact_loss: None,
         t_exit,
         cg_offset: vehicle.cg_offset,
@@ -442,6 +445,19 @@ pub fn simulate_modal(
         }
         res.deflection_max_x.push((ymax, yx));
         res.moment_max_x.push((mmax, mx));
+        if params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every) {
+            res.snapshot_times.push(t);
+            res.snapshot_deflection.push(
+                grid.iter()
+                    .map(|tab| tab.iter().zip(q).map(|(p, qk)| p[0] * qk).sum())
+                    .collect(),
+            );
+            res.snapshot_moment.push(
+                grid.iter()
+                    .map(|tab| -ei * tab.iter().zip(q).map(|(p, qk)| p[2] * qk).sum::<f64>())
+                    .collect(),
+            );
+        }
     }
     Ok(res)
 }

@@ -250,6 +250,7 @@ impl Scenario {
             probes,
             convective: run.convective.unwrap_or(true),
             record_energy: false,
+            snapshot_every: 0,
         };
         params.validate().map_err(|e| match e {
             VbiError::Input { key, message, .. } => VbiError::input(&file, &key, message),

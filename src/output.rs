@@ -179,6 +179,69 @@ pub fn run_files(
     ]
 }
 
+/// `sweep.csv` and `summary.json` of `vbi sweep`.
+pub fn sweep_files(
+    dir: &Path,
+    method: &str,
+    res: &crate::sweep::SweepResult,
+) -> Vec<(PathBuf, Vec<u8>)> {
+    let f = |v: f64| format!("{v:.9e}");
+    let header = [
+        "speed_kmh",
+        "y_maxmax_m",
+        "x_maxmax_m",
+        "t_maxmax_s",
+        "x_max_cg_m",
+        "m_maxmax_nm",
+        "x_m_maxmax_m",
+        "t_m_maxmax_s",
+        "x_m_max_cg_m",
+    ]
+    .map(String::from);
+    let csv = csv_bytes(
+        &header,
+        res.points.iter().map(|p| {
+            let (d, m) = (p.maxima.deflection, p.maxima.moment);
+            vec![
+                format!("{}", p.speed_kmh),
+                f(d.value),
+                format!("{}", d.x),
+                format!("{:.6}", d.t),
+                format!("{:.6}", d.x_cg),
+                f(m.value),
+                format!("{}", m.x),
+                format!("{:.6}", m.t),
+                format!("{:.6}", m.x_cg),
+            ]
+        }),
+    );
+    let peak = |p: &crate::response::Peak| serde_json::json!({"value": p.value, "x_m": p.x, "t_s": p.t, "x_cg_m": p.x_cg});
+    let summary = serde_json::json!({
+        "method": method,
+        "speeds": res.points.len(),
+        "runs": res.runs,
+        "critical_speed_deflection_kmh": res.deflection.speed_kmh,
+        "y_maxmax_m": res.deflection.at.deflection.value,
+        "x_maxmax_m": res.deflection.at.deflection.x,
+        "t_maxmax_s": res.deflection.at.deflection.t,
+        "x_max_cg_m": res.deflection.at.deflection.x_cg,
+        "critical_speed_moment_kmh": res.moment.speed_kmh,
+        "m_maxmax_nm": res.moment.at.moment.value,
+        "x_m_maxmax_m": res.moment.at.moment.x,
+        "t_m_maxmax_s": res.moment.at.moment.t,
+        "x_m_max_cg_m": res.moment.at.moment.x_cg,
+        "at_deflection_critical": {"deflection": peak(&res.deflection.at.deflection), "moment": peak(&res.deflection.at.moment)},
+        "at_moment_critical": {"deflection": peak(&res.moment.at.deflection), "moment": peak(&res.moment.at.moment)},
+    });
+    vec![
+        (dir.join("sweep.csv"), csv),
+        (
+            dir.join("summary.json"),
+            serde_json::to_vec_pretty(&summary).expect("JSON value"),
+        ),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
