@@ -262,6 +262,80 @@ fn small_solve(a: &mut [f64], b: &mut [f64], m: usize, stride: usize) -> bool {
     true
 }
 
+/// Consistent initial bridge acceleration: M ÿ₀ = F₀ with the bridge at rest and the vehicle in
+/// static equilibrium. F₀ is zero unless an axle stands on a free DOF at t = 0 (e.g. a vehicle
+/// entering at a cantilever tip); a rigid mass there adds m n nᵀ to M (Woodbury on M's factor).
+/// Newmark's average acceleration never forgets an inconsistent ÿ₀, so this matters.
+fn initial_acceleration(
+    mesh: &Mesh,
+    sys: &BridgeSystem,
+    vehicle: &VehicleSystem,
+    x0: f64,
+    ydd: &mut [f64],
+) -> Result<()> {
+    let n = sys.size();
+    let mut f = vec![0.0; n];
+    let mut rigid: Vec<(ContactPoint, f64)> = Vec::new();
+    for ax in &vehicle.axles {
+        if let Some(c) = ContactPoint::at(mesh, &sys.dofs, x0 - ax.offset) {
+            for k in 0..4 {
+                if c.dofs[k] < n {
+                    f[c.dofs[k]] -= c.n[k] * ax.static_load;
+                }
+            }
+            if let Contact::Rigid { mass } = ax.contact {
+                rigid.push((c, mass));
+            }
+        }
+    }
+    if f.iter().all(|&v| v == 0.0) {
+        return Ok(());
+    }
+    let mut fac = SpdFactor::with_columns(sys, &sys.m, 1 + rigid.len()).map_err(|e| {
+        VbiError::Numerical(format!(
+            "the bridge mass matrix is not positive definite ({e})"
+        ))
+    })?;
+    let m = rigid.len();
+    let mut block = vec![0.0; n * (1 + m)];
+    block[..n].copy_from_slice(&f);
+    for (j, (c, _)) in rigid.iter().enumerate() {
+        for k in 0..4 {
+            if c.dofs[k] < n {
+                block[(j + 1) * n + c.dofs[k]] += c.n[k];
+            }
+        }
+    }
+    fac.solve_in_place(&mut block, 1 + m);
+    if m > 0 {
+        // (D⁻¹ + Nᵀ M⁻¹ N) s = Nᵀ M⁻¹ f, ÿ = M⁻¹ f − M⁻¹ N s
+        let mut a = vec![0.0; m * m];
+        let mut b = vec![0.0; m];
+        let mut padded = vec![0.0; n + 1];
+        for i in 0..m {
+            let c = &rigid[i].0;
+            padded[..n].copy_from_slice(&block[..n]);
+            b[i] = c.dot(&c.n, &padded);
+            for j in 0..m {
+                padded[..n].copy_from_slice(&block[(j + 1) * n..(j + 2) * n]);
+                a[i * m + j] = c.dot(&c.n, &padded) + if i == j { 1.0 / rigid[i].1 } else { 0.0 };
+            }
+        }
+        if !small_solve(&mut a, &mut b, m, m) {
+            return Err(VbiError::Numerical(
+                "singular initial contact system".into(),
+            ));
+        }
+        for j in 0..m {
+            for i in 0..n {
+                block[i] -= block[(j + 1) * n + i] * b[j];
+            }
+        }
+    }
+    ydd[..n].copy_from_slice(&block[..n]);
+    Ok(())
+}
+
 /// Run one crossing.
 pub fn simulate(
     mesh: &Mesh,
@@ -481,6 +555,7 @@ pub fn simulate(
         // at t = 0 the vehicle rests in static equilibrium, so each tyre carries its static load
         forces[a] = ax.static_load;
     }
+    initial_acceleration(mesh, sys, vehicle, x0, &mut ydd)?;
     record(0, 0.0, x0, &y, &yd, &ydd, &z, &forces, &mut res)?;
 
     for step in 1..=steps {

@@ -299,7 +299,7 @@ pub fn sweep_figures(
                 x: &r.nodes,
                 times: &r.snapshot_times,
                 values,
-                amplitude_fraction: 3.0,
+                amplitude_fraction: 8.0,
             };
             let name = format!("fig{fig}_waterfall_{}_{kmh}kmh", what.replace(' ', "_"));
             w.write(&dir.join(&name))

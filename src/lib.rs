@@ -28,6 +28,7 @@ pub mod road;
 pub mod statics;
 pub mod support;
 pub mod sweep;
+pub mod validation;
 pub mod vehicle;
 
 pub use error::{Result, VbiError};

@@ -55,6 +55,15 @@ enum Command {
         #[arg(long, default_value_t = 4)]
         modes: usize,
     },
+    /// Run the validation suite: FE, modal and closed-form solutions side by side
+    Validate {
+        /// folder of validation cases (*.toml)
+        #[arg(long, default_value = "validation/suite")]
+        suite: PathBuf,
+        /// Markdown report
+        #[arg(long, default_value = "validation/report.md")]
+        out: PathBuf,
+    },
     /// The seed's critical-speed search: maxima over a speed grid, refined to 0.1 km/h, and figures
     Sweep {
         /// case file (TOML); default: the seed bridge and half-car
@@ -116,6 +125,7 @@ fn run(cli: Cli) -> Result<()> {
             method,
             modes,
         } => cmd_simulate(case, speed, out, parse_method(&method, modes)?),
+        Command::Validate { suite, out } => cmd_validate(suite, out),
         Command::Sweep {
             case,
             from,
@@ -328,5 +338,59 @@ fn cmd_sweep(
         m.speed_kmh, m.at.moment.value, m.at.moment.x, m.at.moment.t, m.at.moment.x_cg
     );
     println!("wrote {} ({} figures)", out.display(), figures.len());
+    Ok(())
+}
+
+fn cmd_validate(suite: PathBuf, out: PathBuf) -> Result<()> {
+    use vbi::validation;
+    let files = validation::suite_files(&suite)?;
+    let start = std::time::Instant::now();
+    let results: Vec<Result<Vec<validation::Row>>> = {
+        use rayon::prelude::*;
+        files
+            .par_iter()
+            .map(|f| {
+                let (spec, case) = validation::load(f)?;
+                validation::run_case(&spec, &case)
+            })
+            .collect()
+    };
+    let mut rows = Vec::new();
+    for r in results {
+        rows.extend(r?);
+    }
+    println!(
+        "{:<22} {:<20} {:<16} {:<16} {:>12} {:>12} {:>10} {:>9}  result",
+        "case", "quantity", "vbi", "reference", "value", "ref. value", "rel. err", "tol."
+    );
+    for r in &rows {
+        println!(
+            "{:<22} {:<20} {:<16} {:<16} {:>12.5e} {:>12.5e} {:>10.2e} {:>9.1e}  {}",
+            r.case,
+            r.quantity,
+            r.solution,
+            r.reference,
+            r.value,
+            r.reference_value,
+            r.error,
+            r.tolerance,
+            if r.passed() { "PASS" } else { "FAIL" }
+        );
+    }
+    output::write_all_atomic(&[(out.clone(), validation::report(&rows).into_bytes())])?;
+    let failed = rows.iter().filter(|r| !r.passed()).count();
+    println!(
+        "{} checks, {} failed, {:.1} s; report: {}",
+        rows.len(),
+        failed,
+        start.elapsed().as_secs_f64(),
+        out.display()
+    );
+    if failed > 0 {
+        return Err(VbiError::ValidationFailed(format!(
+            "{failed} of {} checks out of tolerance",
+            rows.len()
+        )));
+    }
     Ok(())
 }

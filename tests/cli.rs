@@ -233,3 +233,35 @@ fn bad_runs_exit_2_and_write_nothing() {
     assert!(!out.exists());
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn the_shipped_validation_suite_passes() {
+    let d = scratch("validate");
+    let out = d.join("report.md");
+    let (code, stdout, stderr) = vbi(&["validate", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let report = std::fs::read_to_string(&out).unwrap();
+    assert!(report.contains("| moving-force-fryba |") && !report.contains("FAIL"));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_failing_validation_exits_1() {
+    let d = scratch("validate-fail");
+    let suite = d.join("suite");
+    std::fs::create_dir_all(&suite).unwrap();
+    let case = std::fs::read_to_string("validation/suite/05-two-span.toml")
+        .unwrap()
+        .replace("tolerance = 1e-6", "tolerance = 1e-12");
+    std::fs::write(suite.join("strict.toml"), case).unwrap();
+    let (code, stdout, _) = vbi(&[
+        "validate",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--out",
+        d.join("r.md").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("FAIL"));
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -152,3 +152,37 @@ fn fe_matches_the_modal_solution_with_exact_eigenfunctions_for_clamped_bridges()
         }
     }
 }
+
+#[test]
+fn a_vehicle_entering_at_a_cantilever_tip_starts_with_a_consistent_acceleration() {
+    // At t = 0 the axle load sits on the free tip, so M ÿ₀ = F₀ ≠ 0; with ÿ₀ = 0 instead, the
+    // average-acceleration scheme carries the error for the whole run (it was 1.4e-3 on the body
+    // history before the fix; Newmark's own O(dt²) error here is ~1e-5).
+    use vbi::vehicle::SprungMass;
+    let veh = Vehicle::SprungMass(SprungMass {
+        mass: 2.0e4,
+        stiffness: 2.0e6,
+        damping: 2.0e3,
+    })
+    .build(9.81);
+    let m = Mesh::uniform(&[60.0], &[Support::Free, Support::Fixed], SEC, 120);
+    let sys = BridgeSystem::assemble(&m);
+    let p = RunParams {
+        speed: 25.0,
+        dt: 1e-3,
+        probes: vec![30.0],
+        ..Default::default()
+    };
+    let fe = simulate(&m, &sys, &veh, &Road::Smooth, &p).unwrap();
+    let modal = simulate_modal(
+        &m,
+        &ModalBasis::for_mesh(&m, 30).unwrap(),
+        &veh,
+        &Road::Smooth,
+        &p,
+        DopriParams::default(),
+    )
+    .unwrap();
+    let e = rel_l2(&fe.vehicle[0], &modal.vehicle[0]);
+    assert!(e < 2e-4, "body bounce relative L2 {e:e}");
+}

@@ -1,17 +1,25 @@
 //! The time loop allocates nothing per step: two crossings with different step counts make the
-//! same number of allocations (a counting global allocator, this test binary only).
+//! same number of allocations (a counting global allocator, this test binary only; counted per
+//! thread so the test harness's own threads do not interfere).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 use vbi::case::Case;
 use vbi::model::Scenario;
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCS.with(|c| c.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
@@ -28,9 +36,9 @@ fn step_count_does_not_change_the_allocation_count() {
         let sc = Scenario::from_case(&Case::seed(), Some(kmh)).unwrap();
         let sys = sc.bridge.assemble().unwrap();
         let veh = sc.vehicle.build(9.81);
-        let before = ALLOCS.load(Ordering::Relaxed);
+        let before = allocations();
         let r = vbi::coupled::simulate(&sc.bridge.mesh, &sys, &veh, &sc.road, &sc.params).unwrap();
-        (ALLOCS.load(Ordering::Relaxed) - before, r.times.len())
+        (allocations() - before, r.times.len())
     };
     let (a_fast, n_fast) = count(100.0);
     let (a_slow, n_slow) = count(50.0);

@@ -1,0 +1,387 @@
+//! `vbi validate`: each file in the suite is a case plus a `[validation]` table naming the
+//! quantities to compare, the two solutions, the tolerance and the source of the reference.
+//!
+//! Solutions: `fe`; `modal:N` (the seed's Galerkin method, N modes); `closed-form:N` (Frýba's
+//! series with N modes, moving forces on a hinged uniform span); `static` (the quasi-static
+//! response: an FE static solve for the axle loads at each instant). Quantities:
+//! `deflection_history` and `moment_history` (first probe), `body_history` (vehicle DOF 1),
+//! `contact_history` (axle 1) — compared by relative L2 over the record — and `y_maxmax`,
+//! `m_maxmax` (relative difference), and `frequency:K` (mode K, FE against the closed form).
+
+use crate::analytic::{self, HingedBeam};
+use crate::case::{Case, CaseSource};
+use crate::coupled::RunResult;
+use crate::error::{Result, VbiError};
+use crate::model::{BridgeModel, Method, Scenario};
+use crate::vehicle::Vehicle;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidationSpec {
+    pub name: String,
+    pub source: String,
+    pub check: Vec<Check>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Check {
+    pub quantity: String,
+    pub solution: String,
+    pub reference: String,
+    pub tolerance: f64,
+}
+
+/// One row of the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub case: String,
+    pub quantity: String,
+    pub solution: String,
+    pub reference: String,
+    /// the solution's value (peak |.| for histories)
+    pub value: f64,
+    pub reference_value: f64,
+    pub error: f64,
+    pub tolerance: f64,
+    pub source: String,
+}
+
+impl Row {
+    pub fn passed(&self) -> bool {
+        self.error.is_finite() && self.error <= self.tolerance
+    }
+}
+
+/// A validation file: its spec and the case it wraps.
+pub fn load(path: &Path) -> Result<(ValidationSpec, Case)> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| VbiError::io(path, e))?;
+    let mut table: toml::Table = crate::case::parse_toml(&text, &name)?;
+    let spec = table.remove("validation").ok_or_else(|| {
+        VbiError::input(
+            &name,
+            "validation",
+            "missing: a suite file needs a [validation] table",
+        )
+    })?;
+    let spec: ValidationSpec = spec.try_into().map_err(|e: toml::de::Error| {
+        VbiError::input(&name, "validation", e.message().trim().replace('\n', " "))
+    })?;
+    let rest = toml::to_string(&table).map_err(|e| VbiError::input(&name, "", e.to_string()))?;
+    let case = Case::parse(&rest, CaseSource::File(path.to_path_buf()))?;
+    Ok((spec, case))
+}
+
+/// The quantities of one solution.
+struct Solved {
+    times: Vec<f64>,
+    deflection: Vec<f64>,
+    moment: Vec<f64>,
+    body: Vec<f64>,
+    contact: Vec<f64>,
+    y_maxmax: f64,
+    m_maxmax: f64,
+}
+
+impl Solved {
+    fn from_run(r: &RunResult) -> Solved {
+        let mx = crate::response::maxima(r);
+        Solved {
+            times: r.times.clone(),
+            deflection: r.probe_deflection.first().cloned().unwrap_or_default(),
+            moment: r.probe_moment.first().cloned().unwrap_or_default(),
+            body: r.vehicle.first().cloned().unwrap_or_default(),
+            contact: r.contact_force.first().cloned().unwrap_or_default(),
+            y_maxmax: mx.deflection.value,
+            m_maxmax: mx.moment.value,
+        }
+    }
+}
+
+fn modes_of(spec: &str, what: &str) -> Result<usize> {
+    spec.split_once(':')
+        .and_then(|(_, n)| n.parse().ok())
+        .filter(|&n| n > 0)
+        .ok_or_else(|| {
+            VbiError::Usage(format!(
+                "{what} `{spec}`: expected e.g. modal:40 or closed-form:60"
+            ))
+        })
+}
+
+/// Frýba's series for the scenario (moving forces on a uniform hinged single span).
+fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
+    let mesh = &sc.bridge.mesh;
+    let Vehicle::MovingForce(mf) = &sc.vehicle else {
+        return Err(VbiError::Usage(
+            "closed-form reference: only for model = \"moving-force\"".into(),
+        ));
+    };
+    let b = crate::modal::ModalBasis::for_mesh(mesh, 1)?;
+    if crate::closed_form::SingleSpan::from_ends(mesh.supports[0].1, mesh.supports[1].1)
+        != Some(crate::closed_form::SingleSpan::PinnedPinned)
+    {
+        return Err(VbiError::Usage(
+            "closed-form reference: only for a hinged–hinged span".into(),
+        ));
+    }
+    let beam = HingedBeam {
+        length: b.length,
+        ei: b.ei,
+        mass: b.rho,
+        damping: b.c,
+    };
+    let p = &sc.params;
+    let t_exit =
+        crate::coupled::exit_time(p, b.length + mf.offsets.iter().cloned().fold(0.0, f64::max))?;
+    let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
+    let times: Vec<f64> = (0..=steps).map(|k| k as f64 * p.dt).collect();
+    let x = p.probes[0] - mesh.start();
+    let defl = |x: f64, t: f64| {
+        analytic::moving_forces_deflection(&beam, &mf.loads, &mf.offsets, p.speed, modes, x, t)
+    };
+    let mom = |x: f64, t: f64| {
+        analytic::moving_forces_moment(&beam, &mf.loads, &mf.offsets, p.speed, modes, x, t)
+    };
+    let (mut ym, mut mm) = (0.0f64, 0.0f64);
+    for &t in times.iter().step_by(5) {
+        for &xn in &mesh.nodes {
+            ym = ym.max(defl(xn - mesh.start(), t).abs());
+            mm = mm.max(mom(xn - mesh.start(), t).abs());
+        }
+    }
+    Ok(Solved {
+        deflection: times.iter().map(|&t| defl(x, t)).collect(),
+        moment: times.iter().map(|&t| mom(x, t)).collect(),
+        body: vec![],
+        contact: vec![],
+        y_maxmax: ym,
+        m_maxmax: mm,
+        times,
+    })
+}
+
+/// The quasi-static response: K y = f(axle loads at each instant), one factorisation.
+fn quasi_static(sc: &Scenario) -> Result<Solved> {
+    let mesh = &sc.bridge.mesh;
+    let sys = sc.bridge.assemble()?;
+    let veh = sc.vehicle.build(sc.params.gravity);
+    if let Some(m) = mesh.rigid_body_mode() {
+        return Err(VbiError::Numerical(format!("static reference: {m}")));
+    }
+    let mut fac = crate::factor::SpdFactor::new(&sys, &sys.k).map_err(VbiError::Numerical)?;
+    let p = &sc.params;
+    let t_exit = crate::coupled::exit_time(p, mesh.length() + veh.length())?;
+    let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
+    let mut out = Solved {
+        times: vec![],
+        deflection: vec![],
+        moment: vec![],
+        body: vec![],
+        contact: vec![],
+        y_maxmax: 0.0,
+        m_maxmax: 0.0,
+    };
+    let mut f = vec![0.0; sys.size()];
+    for k in 0..=steps {
+        let t = k as f64 * p.dt;
+        let xf = mesh.start() + p.speed * t + 0.5 * p.acceleration * t * t;
+        f.iter_mut().for_each(|v| *v = 0.0);
+        for ax in &veh.axles {
+            crate::statics::add_point_load(mesh, &sys, xf - ax.offset, -ax.static_load, &mut f);
+        }
+        fac.solve_in_place(&mut f, 1);
+        out.times.push(t);
+        out.deflection
+            .push(crate::statics::deflection_at(mesh, &sys, &f, p.probes[0]).unwrap_or(0.0));
+        out.moment
+            .push(crate::statics::moment_at(mesh, &sys, &f, p.probes[0]).unwrap_or(0.0));
+        for &xn in &mesh.nodes {
+            out.y_maxmax = out.y_maxmax.max(
+                crate::statics::deflection_at(mesh, &sys, &f, xn)
+                    .unwrap_or(0.0)
+                    .abs(),
+            );
+        }
+        f.iter_mut().for_each(|v| *v = 0.0);
+    }
+    Ok(out)
+}
+
+fn solve(sc: &Scenario, spec: &str) -> Result<Solved> {
+    match spec {
+        "fe" => Ok(Solved::from_run(&sc.run_with(Method::Fe)?)),
+        "static" => quasi_static(sc),
+        s if s.starts_with("modal:") => Ok(Solved::from_run(&sc.run_with(Method::Modal {
+            modes: modes_of(s, "solution")?,
+        })?)),
+        s if s.starts_with("closed-form:") => closed_form(sc, modes_of(s, "solution")?),
+        other => Err(VbiError::Usage(format!(
+            "solution `{other}`: expected fe, static, modal:N or closed-form:N"
+        ))),
+    }
+}
+
+fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
+    if a.len() != b.len() || b.is_empty() {
+        return f64::NAN;
+    }
+    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
+    let den: f64 = b.iter().map(|y| y * y).sum();
+    (num / den).sqrt()
+}
+
+fn peak(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// Run every check of one validation file.
+pub fn run_case(spec: &ValidationSpec, case: &Case) -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
+    let mut cache: Vec<(String, Solved)> = Vec::new();
+    let sc = if case.vehicle_model.is_some() {
+        Some(Scenario::from_case(case, None)?)
+    } else {
+        None
+    };
+    let get = |cache: &mut Vec<(String, Solved)>, s: &str| -> Result<usize> {
+        if let Some(i) = cache.iter().position(|(k, _)| k == s) {
+            return Ok(i);
+        }
+        let sc = sc.as_ref().ok_or_else(|| {
+            VbiError::Usage(format!(
+                "{}: a time-history check needs a [vehicle]",
+                spec.name
+            ))
+        })?;
+        cache.push((s.to_string(), solve(sc, s)?));
+        Ok(cache.len() - 1)
+    };
+    for c in &spec.check {
+        let row = |value: f64, reference_value: f64, error: f64| Row {
+            case: spec.name.clone(),
+            quantity: c.quantity.clone(),
+            solution: c.solution.clone(),
+            reference: c.reference.clone(),
+            value,
+            reference_value,
+            error,
+            tolerance: c.tolerance,
+            source: spec.source.clone(),
+        };
+        if let Some(k) = c.quantity.strip_prefix("frequency:") {
+            let k: usize = k.parse().map_err(|_| {
+                VbiError::Usage(format!("quantity `{}`: expected frequency:K", c.quantity))
+            })?;
+            let model = BridgeModel::from_case(case)?;
+            let sys = model.assemble()?;
+            let (_, table) = crate::modes::frequency_table(
+                &sys,
+                &model.mesh,
+                &crate::modes::ModeParams {
+                    count: k,
+                    ..Default::default()
+                },
+            )?;
+            let r = table
+                .get(k - 1)
+                .ok_or_else(|| VbiError::Usage(format!("mode {k} does not exist on this mesh")))?;
+            let cf = r.closed_form_hz.ok_or_else(|| {
+                VbiError::Usage(format!("{}: no closed form for mode {k}", spec.name))
+            })?;
+            rows.push(row(r.frequency_hz, cf, (r.frequency_hz - cf).abs() / cf));
+            continue;
+        }
+        let (a, b) = (
+            get(&mut cache, &c.solution)?,
+            get(&mut cache, &c.reference)?,
+        );
+        let (s, r) = (&cache[a].1, &cache[b].1);
+        let pick = |x: &Solved| -> Result<Vec<f64>> {
+            Ok(match c.quantity.as_str() {
+                "deflection_history" => x.deflection.clone(),
+                "moment_history" => x.moment.clone(),
+                "body_history" => x.body.clone(),
+                "contact_history" => x.contact.clone(),
+                _ => vec![],
+            })
+        };
+        match c.quantity.as_str() {
+            "y_maxmax" => rows.push(row(
+                s.y_maxmax,
+                r.y_maxmax,
+                (s.y_maxmax - r.y_maxmax).abs() / r.y_maxmax,
+            )),
+            "m_maxmax" => rows.push(row(
+                s.m_maxmax,
+                r.m_maxmax,
+                (s.m_maxmax - r.m_maxmax).abs() / r.m_maxmax,
+            )),
+            "deflection_history" | "moment_history" | "body_history" | "contact_history" => {
+                let (va, vb) = (pick(s)?, pick(r)?);
+                if s.times.len() != r.times.len() {
+                    return Err(VbiError::Numerical(format!(
+                        "{}: the two solutions have different time grids",
+                        spec.name
+                    )));
+                }
+                rows.push(row(peak(&va), peak(&vb), rel_l2(&va, &vb)));
+            }
+            other => {
+                return Err(VbiError::Usage(format!(
+                    "{}: unknown quantity `{other}`",
+                    spec.name
+                )))
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// All `*.toml` files of a suite folder, sorted.
+pub fn suite_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| VbiError::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(VbiError::Usage(format!(
+            "{}: no validation cases (*.toml)",
+            dir.display()
+        )));
+    }
+    Ok(files)
+}
+
+/// The Markdown report.
+pub fn report(rows: &[Row]) -> String {
+    let mut s = String::from("# vbi validation report\n\nGenerated by `vbi validate`. History quantities compare the whole record by relative L2 error (the value columns give the peak |.|); maxima and frequencies by relative difference.\n\n| case | quantity | vbi | reference | value | reference value | relative error | tolerance | result |\n|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {:.6e} | {:.6e} | {:.3e} | {:.1e} | {} |\n",
+            r.case,
+            r.quantity,
+            r.solution,
+            r.reference,
+            r.value,
+            r.reference_value,
+            r.error,
+            r.tolerance,
+            if r.passed() { "PASS" } else { "FAIL" }
+        ));
+    }
+    s.push_str("\n## Sources\n\n");
+    let mut seen: Vec<&str> = Vec::new();
+    for r in rows {
+        if !seen.contains(&r.case.as_str()) {
+            seen.push(&r.case);
+            s.push_str(&format!("- **{}**: {}\n", r.case, r.source));
+        }
+    }
+    s
+}
