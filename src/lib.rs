@@ -8,6 +8,7 @@ pub mod assembly;
 pub mod case;
 pub mod closed_form;
 pub mod contact;
+pub mod convergence;
 pub mod coupled;
 pub mod dopri;
 pub mod eigenfunctions;

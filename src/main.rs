@@ -64,6 +64,23 @@ enum Command {
         #[arg(long, default_value = "validation/report.md")]
         out: PathBuf,
     },
+    /// Mesh (and time-step) convergence: frequencies 1-3, y_maxmax, m_maxmax and observed orders
+    Converge {
+        /// case file (TOML); default: the seed case
+        case: Option<PathBuf>,
+        /// elements per span, comma separated, each twice the last
+        #[arg(long, value_delimiter = ',', default_value = "4,8,16,32,64,128")]
+        elements: Vec<usize>,
+        /// vehicle speed, km/h (overrides run.speed_kmh)
+        #[arg(long)]
+        speed: Option<f64>,
+        /// time steps (s), comma separated, each half the last, e.g. 0.004,0.002,0.001,0.0005
+        #[arg(long, value_delimiter = ',')]
+        dt: Vec<f64>,
+        /// output directory for mesh.csv, dt.csv and the plots
+        #[arg(long, default_value = "out/converge")]
+        out: PathBuf,
+    },
     /// The seed's critical-speed search: maxima over a speed grid, refined to 0.1 km/h, and figures
     Sweep {
         /// case file (TOML); default: the seed bridge and half-car
@@ -126,6 +143,13 @@ fn run(cli: Cli) -> Result<()> {
             modes,
         } => cmd_simulate(case, speed, out, parse_method(&method, modes)?),
         Command::Validate { suite, out } => cmd_validate(suite, out),
+        Command::Converge {
+            case,
+            elements,
+            speed,
+            dt,
+            out,
+        } => cmd_converge(case, elements, speed, dt, out),
         Command::Sweep {
             case,
             from,
@@ -392,5 +416,204 @@ fn cmd_validate(suite: PathBuf, out: PathBuf) -> Result<()> {
             rows.len()
         )));
     }
+    Ok(())
+}
+
+fn cmd_converge(
+    case: Option<PathBuf>,
+    elements: Vec<usize>,
+    speed: Option<f64>,
+    dts: Vec<f64>,
+    out: PathBuf,
+) -> Result<()> {
+    use vbi::convergence as cv;
+    if elements.len() < 2 || elements.contains(&0) || elements.windows(2).any(|w| w[1] != 2 * w[0])
+    {
+        return Err(VbiError::Usage(format!("--elements {elements:?}: expected at least two meshes, each with twice the elements of the last")));
+    }
+    if !dts.is_empty()
+        && (dts.len() < 2
+            || dts
+                .iter()
+                .any(|&d| !(d.is_finite() && d > 0.0) || d.is_nan())
+            || dts
+                .windows(2)
+                .any(|w| (w[1] * 2.0 - w[0]).abs() > 1e-12 * w[0]))
+    {
+        return Err(VbiError::Usage(format!(
+            "--dt {dts:?}: expected at least two positive steps, each half the last (s)"
+        )));
+    }
+    let case = Case::load_or_seed(case.as_deref())?;
+    let rows = cv::mesh_study(&case, &elements, speed)?;
+    let col = |f: &dyn Fn(&cv::MeshRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    let quantities: Vec<(String, Vec<f64>, Option<Vec<f64>>)> = vec![
+        (
+            "frequency_1_hz".into(),
+            col(&|r| r.frequency_hz[0]),
+            rows[0].closed_form_hz[0].map(|_| col(&|r| r.closed_form_hz[0].unwrap_or(f64::NAN))),
+        ),
+        (
+            "frequency_2_hz".into(),
+            col(&|r| r.frequency_hz[1]),
+            rows[0].closed_form_hz[1].map(|_| col(&|r| r.closed_form_hz[1].unwrap_or(f64::NAN))),
+        ),
+        (
+            "frequency_3_hz".into(),
+            col(&|r| r.frequency_hz[2]),
+            rows[0].closed_form_hz[2].map(|_| col(&|r| r.closed_form_hz[2].unwrap_or(f64::NAN))),
+        ),
+        ("y_maxmax_m".into(), col(&|r| r.y_maxmax), None),
+        ("m_maxmax_nm".into(), col(&|r| r.m_maxmax), None),
+    ];
+    let mut header = vec!["elements_per_span".to_string(), "dofs".to_string()];
+    let mut table: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| vec![r.elements_per_span.to_string(), r.dofs.to_string()])
+        .collect();
+    let mut curves: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
+    let n_last = rows.len() - 1;
+    for (name, v, exact) in &quantities {
+        if v.iter().all(|x| x.is_nan()) {
+            continue;
+        }
+        let stem = name.rsplit_once('_').map_or(name.as_str(), |(a, _)| a);
+        let (err, what): (Vec<f64>, &str) = match exact {
+            Some(e) => (
+                v.iter().zip(e).map(|(a, b)| (a - b).abs() / b).collect(),
+                "closed form",
+            ),
+            None => (
+                v.iter()
+                    .map(|a| (a - v[n_last]).abs() / v[n_last].abs())
+                    .collect(),
+                "finest mesh",
+            ),
+        };
+        let orders = cv::observed_orders(v, 2.0);
+        header.push(name.clone());
+        header.push(format!("{stem}_relative_error"));
+        header.push(format!("{stem}_observed_order"));
+        for (i, row) in table.iter_mut().enumerate() {
+            row.push(format!("{:.12e}", v[i]));
+            row.push(format!("{:.6e}", err[i]));
+            row.push(orders[i].map_or(String::new(), |p| format!("{p:.3}")));
+        }
+        println!("{name} (error against the {what}; order from three successive meshes)");
+        println!(
+            "  {:>10} {:>20} {:>14} {:>8}",
+            "elements", "value", "rel. error", "order"
+        );
+        for i in 0..rows.len() {
+            println!(
+                "  {:>10} {:>20.12e} {:>14.3e} {:>8}",
+                rows[i].elements_per_span,
+                v[i],
+                err[i],
+                orders[i].map_or("-".into(), |p| format!("{p:.2}"))
+            );
+        }
+        let pts: Vec<(f64, f64)> = rows
+            .iter()
+            .zip(&err)
+            .filter(|(_, e)| **e > 0.0)
+            .map(|(r, e)| ((r.elements_per_span as f64).log10(), e.log10()))
+            .collect();
+        curves.push((
+            stem.to_string(),
+            pts.iter().map(|p| p.0).collect(),
+            pts.iter().map(|p| p.1).collect(),
+        ));
+    }
+    let mut files = vec![(
+        out.join("mesh.csv"),
+        output::csv_bytes(&header, table.into_iter()),
+    )];
+    let mut dt_curves: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
+    if !dts.is_empty() {
+        let d = cv::dt_study(&case, &dts, speed)?;
+        let y: Vec<f64> = d.iter().map(|r| r.y_maxmax).collect();
+        let hist: Vec<Vec<f64>> = d.iter().map(|r| r.history.clone()).collect();
+        let py = cv::observed_orders(&y, 2.0);
+        let ph = cv::observed_orders_histories(&hist, 2.0);
+        let last = d.len() - 1;
+        let diff = |a: &[f64], b: &[f64]| {
+            let n: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
+            (n / b.iter().map(|y| y * y).sum::<f64>()).sqrt()
+        };
+        println!("time step (history = first probe's deflection on the coarsest grid; errors against the finest step)");
+        println!(
+            "  {:>10} {:>20} {:>8} {:>14} {:>8}",
+            "dt_s", "y_maxmax_m", "order", "history err", "order"
+        );
+        let mut t = Vec::new();
+        for i in 0..d.len() {
+            let e = diff(&hist[i], &hist[last]);
+            println!(
+                "  {:>10} {:>20.12e} {:>8} {:>14.3e} {:>8}",
+                d[i].dt,
+                y[i],
+                py[i].map_or("-".into(), |p| format!("{p:.2}")),
+                e,
+                ph[i].map_or("-".into(), |p| format!("{p:.2}"))
+            );
+            t.push(vec![
+                format!("{}", d[i].dt),
+                format!("{:.12e}", y[i]),
+                py[i].map_or(String::new(), |p| format!("{p:.3}")),
+                format!("{e:.6e}"),
+                ph[i].map_or(String::new(), |p| format!("{p:.3}")),
+            ]);
+            if i < last && e > 0.0 {
+                dt_curves.push(("history".into(), vec![d[i].dt.log10()], vec![e.log10()]));
+            }
+        }
+        let header = [
+            "dt_s",
+            "y_maxmax_m",
+            "y_maxmax_observed_order",
+            "history_relative_error",
+            "history_observed_order",
+        ]
+        .map(String::from);
+        files.push((
+            out.join("dt.csv"),
+            output::csv_bytes(&header, t.into_iter()),
+        ));
+        let xs: Vec<f64> = dt_curves.iter().map(|c| c.1[0]).collect();
+        let ys: Vec<f64> = dt_curves.iter().map(|c| c.2[0]).collect();
+        dt_curves = vec![("midspan history".into(), xs, ys)];
+    }
+    output::write_all_atomic(&files)?;
+    let plot =
+        |name: &str, title: &str, xl: &str, data: &[(String, Vec<f64>, Vec<f64>)]| -> Result<()> {
+            let p = vbi::plot::LinePlot {
+                title,
+                x_label: xl,
+                y_label: "log10 relative error",
+                series: data
+                    .iter()
+                    .map(|(l, x, y)| vbi::plot::Series { label: l, x, y })
+                    .collect(),
+            };
+            p.write(&out.join(name)).map_err(VbiError::Numerical)
+        };
+    if !curves.is_empty() {
+        plot(
+            "mesh_convergence",
+            "Mesh convergence",
+            "log10 elements per span",
+            &curves,
+        )?;
+    }
+    if !dt_curves.is_empty() && !dt_curves[0].1.is_empty() {
+        plot(
+            "dt_convergence",
+            "Time-step convergence (Newmark average acceleration)",
+            "log10 dt (s)",
+            &dt_curves,
+        )?;
+    }
+    println!("wrote {}", out.display());
     Ok(())
 }

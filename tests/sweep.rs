@@ -1,0 +1,107 @@
+//! The seed's critical-speed study (Esmailzadeh & Jalili 2003, §5, Figs. 14–15).
+
+use vbi::case::Case;
+use vbi::model::{Method, Scenario};
+use vbi::sweep::{evaluate, sweep, SweepParams};
+
+fn seed() -> Scenario {
+    Scenario::from_case(&Case::seed(), None).unwrap()
+}
+
+fn range(from: f64, to: f64) -> SweepParams {
+    SweepParams {
+        from_kmh: from,
+        to_kmh: to,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn four_mode_critical_speeds_against_the_paper() {
+    let sc = seed();
+    let r = sweep(
+        &sc,
+        Method::Modal { modes: 4 },
+        &SweepParams::default(),
+        &|| {},
+    )
+    .unwrap();
+    // The paper (4 modes) reports 88 km/h for the moment: vbi's 4-mode search agrees within 1 km/h.
+    assert!(
+        (r.moment.speed_kmh - 88.0).abs() < 1.0,
+        "moment: {}",
+        r.moment.speed_kmh
+    );
+    // For the deflection the paper reports 91.2 km/h and vbi finds about 92.7 km/h; the curve is so
+    // flat there that y_maxmax at 91.2 km/h lies 1.1e-4 below the maximum (seed Fig. 14a: a
+    // 1.5 km/h shift of the argmax changes the peak by 0.01 %), the same maximum to the
+    // precision any plot of it can show.
+    let at_paper = evaluate(&sc, Method::Modal { modes: 4 }, 91.2)
+        .unwrap()
+        .deflection
+        .value;
+    let best = r.deflection.at.deflection.value;
+    assert!(
+        best >= at_paper && (best - at_paper) / best < 2e-4,
+        "{best} vs {at_paper}"
+    );
+    assert!(
+        (r.deflection.speed_kmh - 91.2).abs() < 2.0,
+        "deflection: {}",
+        r.deflection.speed_kmh
+    );
+    // locations: deflection within ±3 % of midspan, moment within ±20 % (seed §5) over 40–120 km/h
+    for p in &r.points {
+        assert!(
+            (p.maxima.deflection.x - 50.0).abs() <= 3.0,
+            "{} km/h: x_maxmax {}",
+            p.speed_kmh,
+            p.maxima.deflection.x
+        );
+        assert!(
+            (p.maxima.moment.x - 50.0).abs() <= 20.0,
+            "{} km/h: x_m_maxmax {}",
+            p.speed_kmh,
+            p.maxima.moment.x
+        );
+    }
+}
+
+#[test]
+fn fe_deflection_critical_speed_agrees_with_a_many_mode_modal_sweep() {
+    let sc = seed();
+    let fe = sweep(&sc, Method::Fe, &range(86.0, 100.0), &|| {}).unwrap();
+    let modal = sweep(&sc, Method::Modal { modes: 20 }, &range(90.0, 97.0), &|| {}).unwrap();
+    let d = (fe.deflection.speed_kmh - modal.deflection.speed_kmh).abs();
+    assert!(
+        d < 0.5,
+        "FE {} vs modal(20) {}",
+        fe.deflection.speed_kmh,
+        modal.deflection.speed_kmh
+    );
+    // the FE deflection locations stay within ±3 % of midspan as well
+    for p in &fe.points {
+        assert!((p.maxima.deflection.x - 50.0).abs() <= 3.0);
+    }
+}
+
+#[test]
+fn the_modal_moment_critical_speed_moves_toward_fe_as_modes_are_added() {
+    // bending moments converge slowly in the number of modes (terms fall off like 1/i²)
+    let sc = seed();
+    let p = range(78.0, 92.0);
+    let fe = sweep(&sc, Method::Fe, &p, &|| {}).unwrap().moment.speed_kmh;
+    let gap = |n: usize| {
+        (sweep(&sc, Method::Modal { modes: n }, &p, &|| {})
+            .unwrap()
+            .moment
+            .speed_kmh
+            - fe)
+            .abs()
+    };
+    let (g4, g10) = (gap(4), gap(10));
+    assert!(
+        g4 > 2.0 && g10 < g4 && g10 < 1.5,
+        "FE {fe}: gap with 4 modes {g4}, with 10 modes {g10}"
+    );
+}
