@@ -14,12 +14,196 @@ pub const HISTORY_SPEEDS: [f64; 3] = [56.0, 72.0, 88.0];
 /// The seed's non-critical speed for the waterfalls (Figs. 18–19), km/h.
 pub const NON_CRITICAL_KMH: f64 = 64.0;
 
-fn draw(plot: &LinePlot, dir: &Path, name: &str, out: &mut Vec<PathBuf>) -> Result<()> {
-    let stem = dir.join(name);
-    plot.write(&stem)
-        .map_err(|e| VbiError::Numerical(format!("figure {name}: {e}")))?;
-    out.push(stem);
-    Ok(())
+/// A figure's data, kept beside the drawing (`figures/<name>.csv` and `figures/figures.json`)
+/// so `vbi plot` can redraw it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    pub name: String,
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    /// line figures: (label, x, y) per series
+    pub series: Vec<(String, Vec<f64>, Vec<f64>)>,
+    /// waterfalls: x, the times of the curves, and the field at every x per time
+    pub waterfall: Option<(Vec<f64>, Vec<f64>, Vec<Vec<f64>>)>,
+}
+
+impl Figure {
+    fn line(
+        name: &str,
+        title: &str,
+        x_label: &str,
+        y_label: &str,
+        series: Vec<(String, Vec<f64>, Vec<f64>)>,
+    ) -> Figure {
+        Figure {
+            name: name.into(),
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series,
+            waterfall: None,
+        }
+    }
+
+    /// Draw `<dir>/<name>.png` and `.svg`.
+    pub fn draw(&self, dir: &Path) -> Result<PathBuf> {
+        let stem = dir.join(&self.name);
+        let fail = |e: String| VbiError::Numerical(format!("figure {}: {e}", self.name));
+        match &self.waterfall {
+            None => {
+                let p = LinePlot {
+                    title: &self.title,
+                    x_label: &self.x_label,
+                    y_label: &self.y_label,
+                    series: self
+                        .series
+                        .iter()
+                        .map(|(l, x, y)| Series { label: l, x, y })
+                        .collect(),
+                };
+                p.write(&stem).map_err(fail)?;
+            }
+            Some((x, times, values)) => {
+                let w = Waterfall {
+                    title: &self.title,
+                    x_label: &self.x_label,
+                    t_label: "time (s)",
+                    value_label: &self.y_label,
+                    x,
+                    times,
+                    values,
+                    amplitude_fraction: 8.0,
+                };
+                w.write(&stem).map_err(fail)?;
+            }
+        }
+        Ok(stem)
+    }
+
+    /// The data as CSV: `series,x,y` rows for lines; `t_s` then one column per x for waterfalls.
+    fn csv(&self) -> Vec<u8> {
+        match &self.waterfall {
+            None => crate::output::csv_bytes(
+                &["series".into(), "x".into(), "y".into()],
+                self.series.iter().flat_map(|(l, x, y)| {
+                    x.iter()
+                        .zip(y)
+                        .map(move |(a, b)| vec![l.clone(), format!("{a:.9e}"), format!("{b:.9e}")])
+                }),
+            ),
+            Some((x, times, values)) => {
+                let mut header = vec!["t_s".to_string()];
+                header.extend(x.iter().map(|v| format!("x_{v}")));
+                crate::output::csv_bytes(
+                    &header,
+                    times.iter().zip(values).map(|(t, row)| {
+                        std::iter::once(format!("{t:.6}"))
+                            .chain(row.iter().map(|v| format!("{v:.9e}")))
+                            .collect()
+                    }),
+                )
+            }
+        }
+    }
+}
+
+/// Files holding every figure's data and the index `figures.json`.
+pub fn data_files(dir: &Path, figs: &[Figure]) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out: Vec<(PathBuf, Vec<u8>)> = figs
+        .iter()
+        .map(|f| (dir.join(format!("{}.csv", f.name)), f.csv()))
+        .collect();
+    let index: Vec<serde_json::Value> = figs
+        .iter()
+        .map(|f| serde_json::json!({"name": f.name, "title": f.title, "x_label": f.x_label, "y_label": f.y_label, "kind": if f.waterfall.is_some() { "waterfall" } else { "line" }}))
+        .collect();
+    out.push((
+        dir.join("figures.json"),
+        serde_json::to_vec_pretty(&index).expect("JSON value"),
+    ));
+    out
+}
+
+/// Read the figures written by `data_files` back (for `vbi plot DIR`).
+pub fn load(dir: &Path) -> Result<Vec<Figure>> {
+    let index_path = dir.join("figures.json");
+    let text = std::fs::read_to_string(&index_path).map_err(|e| VbiError::io(&index_path, e))?;
+    let bad = |m: String| VbiError::input(&index_path.display().to_string(), "", m);
+    let index: Vec<serde_json::Value> =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not a figure index: {e}")))?;
+    let mut figs = Vec::new();
+    for item in index {
+        let field = |k: &str| {
+            item.get(k)
+                .and_then(|v| v.as_str())
+                .map(String::from)
+                .ok_or_else(|| bad(format!("entry without `{k}`")))
+        };
+        let name = field("name")?;
+        let path = dir.join(format!("{name}.csv"));
+        let pname = path.display().to_string();
+        let mut rd = csv::Reader::from_path(&path)
+            .map_err(|e| VbiError::input(&pname, "", e.to_string()))?;
+        let header: Vec<String> = rd
+            .headers()
+            .map_err(|e| VbiError::input(&pname, "", e.to_string()))?
+            .iter()
+            .map(String::from)
+            .collect();
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        for r in rd.records() {
+            rows.push(
+                r.map_err(|e| VbiError::input(&pname, "", e.to_string()))?
+                    .iter()
+                    .map(String::from)
+                    .collect(),
+            );
+        }
+        let num = |s: &str| {
+            s.parse::<f64>()
+                .map_err(|_| VbiError::input(&pname, "", format!("`{s}` is not a number")))
+        };
+        let mut fig = Figure::line(
+            &name,
+            &field("title")?,
+            &field("x_label")?,
+            &field("y_label")?,
+            vec![],
+        );
+        if field("kind")? == "waterfall" {
+            let x = header
+                .iter()
+                .skip(1)
+                .map(|h| num(h.trim_start_matches("x_")))
+                .collect::<Result<Vec<_>>>()?;
+            let times = rows
+                .iter()
+                .map(|r| num(&r[0]))
+                .collect::<Result<Vec<_>>>()?;
+            let values = rows
+                .iter()
+                .map(|r| r.iter().skip(1).map(|v| num(v)).collect::<Result<Vec<_>>>())
+                .collect::<Result<Vec<_>>>()?;
+            fig.waterfall = Some((x, times, values));
+        } else {
+            for r in &rows {
+                if r.len() != 3 {
+                    return Err(VbiError::input(&pname, "", "expected rows of series,x,y"));
+                }
+                let (x, y) = (num(&r[1])?, num(&r[2])?);
+                match fig.series.last_mut() {
+                    Some(s) if s.0 == r[0] => {
+                        s.1.push(x);
+                        s.2.push(y);
+                    }
+                    _ => fig.series.push((r[0].clone(), vec![x], vec![y])),
+                }
+            }
+        }
+        figs.push(fig);
+    }
+    Ok(figs)
 }
 
 fn run_at(
@@ -44,13 +228,8 @@ fn run_at(
     s.run_with(method)
 }
 
-/// Draw every figure for a finished sweep into `dir`; returns the stems written (.png + .svg).
-pub fn sweep_figures(
-    sc: &Scenario,
-    method: Method,
-    sweep: &SweepResult,
-    dir: &Path,
-) -> Result<Vec<PathBuf>> {
+/// The seed's figures for a finished sweep (runs the extra crossings they need).
+pub fn sweep_figures(sc: &Scenario, method: Method, sweep: &SweepResult) -> Result<Vec<Figure>> {
     let mut out = Vec::new();
     let label = |v: f64| format!("V = {v} km/h");
     // runs: the three history speeds, the SQC at 72 km/h, the critical and a non-critical speed
@@ -93,16 +272,8 @@ pub fn sweep_figures(
                            yl: &str,
                            data: Vec<(String, Vec<f64>, Vec<f64>)>|
      -> Result<()> {
-        let p = LinePlot {
-            title,
-            x_label: xl,
-            y_label: yl,
-            series: data
-                .iter()
-                .map(|(l, x, y)| Series { label: l, x, y })
-                .collect(),
-        };
-        draw(&p, dir, name, &mut out)
+        out.push(Figure::line(name, title, xl, yl, data));
+        Ok(())
     };
     plot_series(
         "fig03_midspan_deflection",
@@ -291,20 +462,10 @@ pub fn sweep_figures(
             (&r.snapshot_moment, fig_m, "bending moment", "M (N m)"),
         ] {
             let title = format!("Waterfall of the {what} at {kmh} km/h (seed Fig. {fig})");
-            let w = Waterfall {
-                title: &title,
-                x_label: "x (m)",
-                t_label: "time (s)",
-                value_label: unit,
-                x: &r.nodes,
-                times: &r.snapshot_times,
-                values,
-                amplitude_fraction: 8.0,
-            };
             let name = format!("fig{fig}_waterfall_{}_{kmh}kmh", what.replace(' ', "_"));
-            w.write(&dir.join(&name))
-                .map_err(|e| VbiError::Numerical(format!("figure {name}: {e}")))?;
-            out.push(dir.join(name));
+            let mut f = Figure::line(&name, &title, "x (m)", unit, vec![]);
+            f.waterfall = Some((r.nodes.clone(), r.snapshot_times.clone(), values.clone()));
+            out.push(f);
         }
     }
     Ok(out)

@@ -81,6 +81,11 @@ enum Command {
         #[arg(long, default_value = "out/converge")]
         out: PathBuf,
     },
+    /// Redraw the figures of a sweep from their data (DIR/figures/*.csv)
+    Plot {
+        /// a `vbi sweep` output directory
+        dir: PathBuf,
+    },
     /// The seed's critical-speed search: maxima over a speed grid, refined to 0.1 km/h, and figures
     Sweep {
         /// case file (TOML); default: the seed bridge and half-car
@@ -143,6 +148,14 @@ fn run(cli: Cli) -> Result<()> {
             modes,
         } => cmd_simulate(case, speed, out, parse_method(&method, modes)?),
         Command::Validate { suite, out } => cmd_validate(suite, out),
+        Command::Plot { dir } => {
+            let figs = vbi::figures::load(&dir.join("figures"))?;
+            for f in &figs {
+                f.draw(&dir)?;
+            }
+            println!("redrew {} figures in {}", figs.len(), dir.display());
+            Ok(())
+        }
         Command::Converge {
             case,
             elements,
@@ -340,7 +353,11 @@ fn cmd_sweep(
     let figures = if no_plots {
         vec![]
     } else {
-        vbi::figures::sweep_figures(&sc, method, &res, &out)?
+        let figs = vbi::figures::sweep_figures(&sc, method, &res)?;
+        output::write_all_atomic(&vbi::figures::data_files(&out.join("figures"), &figs))?;
+        figs.iter()
+            .map(|f| f.draw(&out))
+            .collect::<Result<Vec<_>>>()?
     };
     let (d, m) = (res.deflection, res.moment);
     println!(

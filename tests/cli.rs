@@ -265,3 +265,50 @@ fn a_failing_validation_exits_1() {
     assert!(stdout.contains("FAIL"));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn sweep_writes_csv_summary_figures_and_plot_redraws_them() {
+    let d = scratch("sweep");
+    let out = d.join("sw");
+    let (code, stdout, stderr) = vbi(&[
+        "sweep",
+        "--from",
+        "88",
+        "--to",
+        "96",
+        "--step",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("critical speed for deflection"), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(csv.starts_with("speed_kmh,y_maxmax_m,x_maxmax_m,t_maxmax_s,x_max_cg_m,m_maxmax_nm,x_m_maxmax_m,t_m_maxmax_s,x_m_max_cg_m\n"));
+    assert_eq!(csv.lines().count(), 1 + 5);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let v = s["critical_speed_deflection_kmh"].as_f64().unwrap();
+    assert!((88.0..=96.0).contains(&v));
+    assert!(s["critical_speed_moment_kmh"].as_f64().is_some());
+    for fig in [
+        "fig03_midspan_deflection",
+        "fig14a_y_maxmax_vs_speed",
+        "fig16_waterfall_deflection",
+    ] {
+        let found = std::fs::read_dir(&out)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| {
+                let n = e.file_name().to_string_lossy().to_string();
+                n.starts_with(fig) && n.ends_with(".png")
+            });
+        assert!(found, "{fig} missing");
+    }
+    let png = out.join("fig14a_y_maxmax_vs_speed.png");
+    std::fs::remove_file(&png).unwrap();
+    let (code, _, stderr) = vbi(&["plot", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    std::fs::remove_dir_all(&d).unwrap();
+}
