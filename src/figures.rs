@@ -14,6 +14,9 @@ pub const HISTORY_SPEEDS: [f64; 3] = [56.0, 72.0, 88.0];
 /// The seed's non-critical speed for the waterfalls (Figs. 18–19), km/h.
 pub const NON_CRITICAL_KMH: f64 = 64.0;
 
+/// A waterfall's data: x, the times of the curves, and the field at every x per time.
+pub type WaterfallData = (Vec<f64>, Vec<f64>, Vec<Vec<f64>>);
+
 /// A figure's data, kept beside the drawing (`figures/<name>.csv` and `figures/figures.json`)
 /// so `vbi plot` can redraw it.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,7 +28,7 @@ pub struct Figure {
     /// line figures: (label, x, y) per series
     pub series: Vec<(String, Vec<f64>, Vec<f64>)>,
     /// waterfalls: x, the times of the curves, and the field at every x per time
-    pub waterfall: Option<(Vec<f64>, Vec<f64>, Vec<Vec<f64>>)>,
+    pub waterfall: Option<WaterfallData>,
 }
 
 impl Figure {
