@@ -485,9 +485,44 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
             file: file.to_string(),
             line,
             key: String::new(),
-            message: e.message().trim().replace('\n', " "),
+            message: with_suggestion(&e.message().trim().replace('\n', " ")),
         }
     })
+}
+
+/// "unknown field `Ee`, expected one of `E`, `I`" → adds "; did you mean `E`?"
+pub fn with_suggestion(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return message.to_string();
+    };
+    let Some((given, tail)) = rest.split_once('`') else {
+        return message.to_string();
+    };
+    let known: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+    let best = known
+        .iter()
+        .map(|k| (edit_distance(&given.to_lowercase(), &k.to_lowercase()), *k))
+        .min();
+    match best {
+        Some((d, k)) if d <= 2.max(given.len() / 3) => format!("{message}; did you mean `{k}`?"),
+        _ => message.to_string(),
+    }
+}
+
+/// Levenshtein distance (for did-you-mean suggestions).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
 }
 
 /// The 1-based line where `key = …` is written inside `[section]`, found by a plain scan (for
@@ -571,6 +606,16 @@ mod tests {
         let e = parse(&GOOD.replace("I = 1.0", "I = 1.0\nEe = 3.0")).unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains("Ee") && msg.contains("case.toml:6"), "{msg}");
+        let e = parse(&GOOD.replace("mass_per_length", "mass_per_lenght")).unwrap_err();
+        assert!(
+            e.to_string().contains("did you mean `mass_per_length`?"),
+            "{e}"
+        );
+        let e = parse(&GOOD.replace("mass_per_length", "mass_per_lenght")).unwrap_err();
+        assert!(
+            e.to_string().contains("did you mean `mass_per_length`?"),
+            "{e}"
+        );
         let e = parse(&GOOD.replace("\"pinned\"", "\"hinged\"")).unwrap_err();
         assert!(e.to_string().contains("hinged"), "{e}");
     }

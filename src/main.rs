@@ -54,6 +54,9 @@ enum Command {
         /// number of assumed modes for --method modal (the seed used 4)
         #[arg(long, default_value_t = 4)]
         modes: usize,
+        /// overwrite an existing, non-empty output directory
+        #[arg(long)]
+        force: bool,
     },
     /// Run the validation suite: FE, modal and closed-form solutions side by side
     Validate {
@@ -80,6 +83,9 @@ enum Command {
         /// output directory for mesh.csv, dt.csv and the plots
         #[arg(long, default_value = "out/converge")]
         out: PathBuf,
+        /// overwrite an existing, non-empty output directory
+        #[arg(long)]
+        force: bool,
     },
     /// Redraw the figures of a sweep from their data (DIR/figures/*.csv)
     Plot {
@@ -111,6 +117,9 @@ enum Command {
         /// skip the figures
         #[arg(long)]
         no_plots: bool,
+        /// overwrite an existing, non-empty output directory
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -146,7 +155,11 @@ fn run(cli: Cli) -> Result<()> {
             out,
             method,
             modes,
-        } => cmd_simulate(case, speed, out, parse_method(&method, modes)?),
+            force,
+        } => {
+            check_out_dir(&out, force)?;
+            cmd_simulate(case, speed, out, parse_method(&method, modes)?)
+        }
         Command::Validate { suite, out } => cmd_validate(suite, out),
         Command::Plot { dir } => {
             let figs = vbi::figures::load(&dir.join("figures"))?;
@@ -162,7 +175,11 @@ fn run(cli: Cli) -> Result<()> {
             speed,
             dt,
             out,
-        } => cmd_converge(case, elements, speed, dt, out),
+            force,
+        } => {
+            check_out_dir(&out, force)?;
+            cmd_converge(case, elements, speed, dt, out)
+        }
         Command::Sweep {
             case,
             from,
@@ -172,7 +189,9 @@ fn run(cli: Cli) -> Result<()> {
             modes,
             out,
             no_plots,
+            force,
         } => {
+            check_out_dir(&out, force)?;
             let params = SweepParams {
                 from_kmh: from,
                 to_kmh: to,
@@ -182,6 +201,20 @@ fn run(cli: Cli) -> Result<()> {
             cmd_sweep(case, params, parse_method(&method, modes)?, out, no_plots)
         }
     }
+}
+
+/// Refuse to write into an existing, non-empty directory unless --force is given.
+fn check_out_dir(out: &std::path::Path, force: bool) -> Result<()> {
+    let busy = std::fs::read_dir(out)
+        .map(|mut d| d.next().is_some())
+        .unwrap_or(false);
+    if busy && !force {
+        return Err(VbiError::Usage(format!(
+            "output directory {} exists and is not empty: pass --force to overwrite its files, or choose another --out",
+            out.display()
+        )));
+    }
+    Ok(())
 }
 
 fn fmt_opt(v: Option<f64>, prec: usize) -> String {

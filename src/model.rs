@@ -136,6 +136,25 @@ mod tests {
     }
 }
 
+/// The vehicle's highest natural frequency (Hz) and its period (s), tyres on rigid ground.
+pub fn fastest_mode(v: &crate::vehicle::VehicleSystem) -> Option<(f64, f64)> {
+    if v.dofs() == 0 {
+        return None;
+    }
+    let l = v.mass.clone().cholesky()?.l();
+    let li = l.try_inverse()?;
+    let a = &li * &v.stiffness * li.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    let w2 = a
+        .symmetric_eigen()
+        .eigenvalues
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
+    let f = w2.sqrt() / (2.0 * std::f64::consts::PI);
+    (f > 0.0).then(|| (f, 1.0 / f))
+}
+
 /// How a crossing is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
@@ -263,6 +282,17 @@ impl Scenario {
                 "Newmark beta = {}, gamma = {} is only conditionally stable (unconditional needs gamma >= 0.5 and beta >= (gamma + 0.5)^2/4)",
                 params.beta, params.gamma
             ));
+        }
+        if let Some((f, t)) = fastest_mode(&built) {
+            if params.dt > t / 10.0 {
+                let w = 2.0 * std::f64::consts::PI * f;
+                warnings.push(format!(
+                    "run.dt = {} s is coarse for the vehicle's fastest mode ({f:.3} Hz, period {t:.4} s): Newmark's average acceleration stays stable but lengthens that period by about {:.1} %; dt = {:.2e} s (period/20) resolves it",
+                    params.dt,
+                    100.0 * (w * params.dt).powi(2) / 12.0,
+                    t / 20.0
+                ));
+            }
         }
         Ok(Scenario {
             bridge,

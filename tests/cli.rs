@@ -312,3 +312,33 @@ fn sweep_writes_csv_summary_figures_and_plot_redraws_them() {
     assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn an_existing_output_directory_needs_force() {
+    let d = scratch("force");
+    let out = d.join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("keep.txt"), "mine").unwrap();
+    let (code, _, stderr) = vbi(&["simulate", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--force"), "{stderr}");
+    assert!(!out.join("history.csv").exists());
+    let (code, _, stderr) = vbi(&["simulate", "--out", out.to_str().unwrap(), "--force"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(out.join("history.csv").exists() && out.join("keep.txt").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_misspelt_key_gets_a_suggestion() {
+    let d = scratch("typo");
+    let path = d.join("typo.toml");
+    std::fs::write(&path, GOOD.replace("elements_per_span", "element_per_span")).unwrap();
+    let (code, _, stderr) = vbi(&["modes", path.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("did you mean `elements_per_span`?") && stderr.contains("typo.toml:7"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}

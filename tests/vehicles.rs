@@ -229,3 +229,37 @@ fn a_very_rough_road_reports_tyre_lift_off() {
         .contact_loss
         .is_none());
 }
+
+#[test]
+fn fastest_vehicle_mode_of_a_sprung_mass_is_its_closed_form() {
+    // f = √(k/m)/2π for one mass on one spring
+    let v = Vehicle::SprungMass(SprungMass {
+        mass: 100.0,
+        stiffness: 4.0e4,
+        damping: 0.0,
+    })
+    .build(9.81);
+    let (f, t) = vbi::model::fastest_mode(&v).unwrap();
+    assert!((f - 20.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-12 && (t * f - 1.0).abs() < 1e-15);
+    // the seed half-car's fastest mode is the front axle hop, about √((kt1 + k1)/mt1)/2π ≈ 7.7 Hz
+    let (fh, _) = vbi::model::fastest_mode(&Vehicle::HalfCar(HalfCar::seed()).build(9.81)).unwrap();
+    assert!(fh > 6.0 && fh < 10.0, "{fh}");
+}
+
+#[test]
+fn a_coarse_step_for_the_vehicle_is_warned_about() {
+    let text = vbi::case::SEED_CASE.replace("dt = 0.001  ", "dt = 0.05   ");
+    let case = Case::parse(&text, vbi::case::CaseSource::File("c.toml".into())).unwrap();
+    let sc = Scenario::from_case(&case, None).unwrap();
+    assert!(
+        sc.warnings
+            .iter()
+            .any(|w| w.contains("run.dt") && w.contains("Hz")),
+        "{:?}",
+        sc.warnings
+    );
+    assert!(Scenario::from_case(&Case::seed(), None)
+        .unwrap()
+        .warnings
+        .is_empty());
+}

@@ -194,7 +194,7 @@ impl Vehicle {
         let value = toml::Value::Table(keys);
         let de = |e: toml::de::Error| {
             // serde names the offending key in its message; find its line for the user
-            let msg = e.message().trim().replace('\n', " ");
+            let msg = crate::case::with_suggestion(&e.message().trim().replace('\n', " "));
             let key = msg.split('`').nth(1).unwrap_or("").to_string();
             VbiError::Input {
                 file: file.to_string(),
