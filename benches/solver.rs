@@ -94,5 +94,91 @@ fn steps_515(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, assembly, modes_2000, seed_crossing, steps_515);
+criterion_group!(
+    benches,
+    assembly,
+    modes_2000,
+    seed_crossing,
+    steps_515,
+    plain_solves,
+    seed_crossing_modal,
+    default_sweep
+);
 criterion_main!(benches);
+
+/// The baseline of issue 6: the same number of plain single-column solves of the bridge's
+/// effective matrix (seed bridge, 100 elements, dt = 1 ms) as a seed crossing has steps.
+fn plain_solves(c: &mut Criterion) {
+    use vbi::factor::SpdFactor;
+    let mesh = seed_mesh(100);
+    let sys = BridgeSystem::assemble(&mesh);
+    let a0 = 4.0 / (1e-3 * 1e-3);
+    let a1 = 2.0 / 1e-3;
+    let a = sys.combine(&[(1.0, &sys.k), (a0, &sys.m), (a1, &sys.c)]);
+    let mut f = SpdFactor::new(&sys, &a).unwrap();
+    let b: Vec<f64> = (0..sys.size()).map(|i| (i as f64).sin()).collect();
+    let mut x = b.clone();
+    let mut g = c.benchmark_group("plain_solves");
+    g.bench_function("5150_single_column_solves_100_elements", |bch| {
+        bch.iter(|| {
+            for _ in 0..5150 {
+                x.copy_from_slice(&b);
+                f.solve_in_place(&mut x, 1);
+            }
+            black_box(&x);
+        })
+    });
+    g.finish();
+}
+
+/// A full seed crossing by the seed's modal method (4 modes, Dormand–Prince 5(4)).
+fn seed_crossing_modal(c: &mut Criterion) {
+    use vbi::dopri::DopriParams;
+    use vbi::modal::{simulate_modal, ModalBasis};
+    let mesh = seed_mesh(100);
+    let basis = ModalBasis::for_mesh(&mesh, 4).unwrap();
+    let veh = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let p = RunParams {
+        speed: 20.0,
+        dt: 1e-3,
+        probes: vec![50.0],
+        ..Default::default()
+    };
+    let mut g = c.benchmark_group("seed_crossing");
+    g.sample_size(20);
+    g.bench_function("half_car_modal_4_modes", |b| {
+        b.iter(|| {
+            simulate_modal(
+                &mesh,
+                &basis,
+                &veh,
+                &Road::Smooth,
+                &p,
+                DopriParams::default(),
+            )
+            .unwrap()
+        })
+    });
+    g.finish();
+}
+
+/// The default sweep (81 speeds + refinement, FE, seed case, no figures) on all cores and on one.
+fn default_sweep(c: &mut Criterion) {
+    use vbi::case::Case;
+    use vbi::model::{Method, Scenario};
+    use vbi::sweep::{sweep, SweepParams};
+    let sc = Scenario::from_case(&Case::seed(), None).unwrap();
+    let mut g = c.benchmark_group("default_sweep");
+    g.sample_size(10);
+    g.bench_function("all_cores", |b| {
+        b.iter(|| sweep(&sc, Method::Fe, &SweepParams::default(), &|| {}).unwrap())
+    });
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    g.bench_function("one_core", |b| {
+        b.iter(|| one.install(|| sweep(&sc, Method::Fe, &SweepParams::default(), &|| {}).unwrap()))
+    });
+    g.finish();
+}

@@ -165,6 +165,19 @@ impl BridgeSystem {
             .map_or(0.0, |i| a[self.col_ptr[col] + i])
     }
 
+    /// `Some(r)` when C = r M exactly, entry by entry (uniform c/ρ, or Rayleigh with β = 0):
+    /// then M ÿ + C ẏ = M (ÿ + r ẏ) needs one sparse product instead of two.
+    pub fn mass_proportional_damping(&self) -> Option<f64> {
+        let (p, &m0) = self.m.iter().enumerate().find(|(_, v)| **v != 0.0)?;
+        let r = self.c[p] / m0;
+        let tol = 1e-13 * r.abs().max(f64::MIN_POSITIVE);
+        self.m
+            .iter()
+            .zip(&self.c)
+            .all(|(m, c)| (c - r * m).abs() <= tol * m.abs().max(1e-300))
+            .then_some(r)
+    }
+
     /// Add Rayleigh damping α M + β K to C.
     pub fn add_rayleigh(&mut self, alpha: f64, beta: f64) {
         for p in 0..self.c.len() {

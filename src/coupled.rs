@@ -42,6 +42,8 @@ pub struct RunParams {
     /// keep the nodal deflection and moment fields every this many steps (0: never), for
     /// waterfall figures
     pub snapshot_every: usize,
+    /// record probe, vehicle and contact histories (a sweep needs only the envelopes)
+    pub histories: bool,
 }
 
 impl Default for RunParams {
@@ -58,6 +60,7 @@ impl Default for RunParams {
             convective: true,
             record_energy: false,
             snapshot_every: 0,
+            histories: true,
         }
     }
 }
@@ -373,6 +376,7 @@ pub fn simulate(
         DMatrix::zeros(0, 0)
     };
 
+    let c_over_m = sys.mass_proportional_damping();
     // state (bridge vectors padded with one zero slot for constrained DOFs)
     let mut y = vec![0.0; n + 1];
     let mut yd = vec![0.0; n + 1];
@@ -488,19 +492,21 @@ pub fn simulate(
      -> Result<()> {
         res.times.push(t);
         res.x_front.push(xf);
-        for (k, p) in probes.iter().enumerate() {
-            let (w, m, v) = p.read(y);
-            res.probe_deflection[k].push(w);
-            res.probe_moment[k].push(m);
-            res.probe_shear[k].push(v);
-            res.probe_velocity[k].push(p.read(yd).0);
-            res.probe_acceleration[k].push(p.read(ydd).0);
-        }
-        for (k, v) in z.iter().enumerate() {
-            res.vehicle[k].push(*v);
-        }
-        for (k, f) in forces.iter().enumerate() {
-            res.contact_force[k].push(*f);
+        if params.histories {
+            for (k, p) in probes.iter().enumerate() {
+                let (w, m, v) = p.read(y);
+                res.probe_deflection[k].push(w);
+                res.probe_moment[k].push(m);
+                res.probe_shear[k].push(v);
+                res.probe_velocity[k].push(p.read(yd).0);
+                res.probe_acceleration[k].push(p.read(ydd).0);
+            }
+            for (k, v) in z.iter().enumerate() {
+                res.vehicle[k].push(*v);
+            }
+            for (k, f) in forces.iter().enumerate() {
+                res.contact_force[k].push(*f);
+            }
         }
         // nodal moments: the two elements' end values averaged (ends: the one element)
         node_moment.iter_mut().for_each(|v| *v = 0.0);
@@ -567,7 +573,15 @@ pub fn simulate(
         nm.predict(&y[..n], &yd[..n], &ydd[..n], &mut yds[..n], &mut ydds[..n]);
         nm.predict(&z, &zd, &zdd, &mut zds, &mut zdds);
         // bridge right-hand side −(M ÿ* + C ẏ*)
-        sys.matvec2(&sys.m, &ydds[..n], &sys.c, &yds[..n], &mut rb);
+        match c_over_m {
+            Some(r) => {
+                for i in 0..n {
+                    tmp[i] = ydds[i] + r * yds[i];
+                }
+                sys.matvec(&sys.m, &tmp, &mut rb);
+            }
+            None => sys.matvec2(&sys.m, &ydds[..n], &sys.c, &yds[..n], &mut rb),
+        }
         rb.iter_mut().for_each(|v| *v = -*v);
         // vehicle right-hand side −(M_v z̈* + C_v ż*)
         for i in 0..nv {

@@ -270,6 +270,7 @@ impl Scenario {
             convective: run.convective.unwrap_or(true),
             record_energy: false,
             snapshot_every: 0,
+            histories: true,
         };
         params.validate().map_err(|e| match e {
             VbiError::Input { key, message, .. } => VbiError::input(&file, &key, message),

@@ -22,7 +22,7 @@ impl Default for SweepParams {
             from_kmh: 40.0,
             to_kmh: 120.0,
             step_kmh: 1.0,
-            tolerance_kmh: 0.05,
+            tolerance_kmh: 0.1,
         }
     }
 }
@@ -82,6 +82,7 @@ pub struct SweepResult {
 pub fn evaluate(sc: &Scenario, method: Method, kmh: f64) -> Result<Maxima> {
     let mut s = sc.clone();
     s.params.speed = kmh / 3.6;
+    s.params.histories = false;
     Ok(maxima(&s.run_with(method)?))
 }
 

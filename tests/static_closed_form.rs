@@ -128,3 +128,24 @@ fn mass_is_positive_definite_and_stiffness_semi_definite() {
         "supported K must be positive definite"
     );
 }
+
+#[test]
+fn uniform_viscous_damping_is_detected_as_mass_proportional() {
+    let m = Mesh::uniform(
+        &[L],
+        &[Support::Pinned, Support::Pinned],
+        Section {
+            ei: EI,
+            mass: 20_000.0,
+            damping: 1750.0,
+        },
+        10,
+    );
+    let sys = BridgeSystem::assemble(&m);
+    let r = sys.mass_proportional_damping().unwrap();
+    assert!((r - 1750.0 / 20_000.0).abs() < 1e-15);
+    let stepped = vbi::mesh_file::load(std::path::Path::new("meshes/stepped-bridge.toml")).unwrap();
+    assert!(BridgeSystem::assemble(&stepped)
+        .mass_proportional_damping()
+        .is_none());
+}
