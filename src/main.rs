@@ -388,7 +388,8 @@ fn cmd_sweep(
     } else {
         let figs = vbi::figures::sweep_figures(&sc, method, &res)?;
         output::write_all_atomic(&vbi::figures::data_files(&out.join("figures"), &figs))?;
-        figs.iter()
+        use rayon::prelude::*;
+        figs.par_iter()
             .map(|f| f.draw(&out))
             .collect::<Result<Vec<_>>>()?
     };
