@@ -124,6 +124,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // a panic is a bug in vbi: say so in one line instead of a backtrace
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("internal error (a bug in vbi, please report it with the case file): {info}");
+    }));
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -330,7 +334,14 @@ fn cmd_simulate(
     let res = sc.run_with(method)?;
     let elapsed = start.elapsed();
     let speed_kmh = sc.params.speed * 3.6;
-    output::write_all_atomic(&output::run_files(&out, speed_kmh, &res))?;
+    let sys = sc.bridge.assemble()?;
+    let statics = vbi::statics::crossing_maxima(
+        &sc.bridge.mesh,
+        &sys,
+        &sc.vehicle.build(sc.params.gravity),
+        &sc.params,
+    )?;
+    output::write_all_atomic(&output::run_files(&out, speed_kmh, &res, Some(statics)))?;
     let mx = vbi::response::maxima(&res);
     println!(
         "{} at {speed_kmh} km/h on {}, {}: {} elements, dt = {} s, {} steps in {:.3} s",
@@ -352,6 +363,11 @@ fn cmd_simulate(
     println!(
         "M_maxmax = {:.6e} N m at x = {} m, t = {:.4} s (c.g. at {:.3} m)",
         m.value, m.x, m.t, m.x_cg
+    );
+    println!(
+        "DAF (dynamic / quasi-static maxima): deflection {:.4}, moment {:.4}",
+        d.value / statics.0,
+        m.value / statics.1
     );
     if let Some(c) = res.contact_loss {
         eprintln!("warning: tyre {} would leave the road (tensile contact force) first at t = {:.4} s, x = {:.3} m", c.axle + 1, c.t, c.x);

@@ -91,10 +91,12 @@ pub fn csv_bytes(header: &[String], rows: impl Iterator<Item = Vec<String>>) -> 
 }
 
 /// The three files of `vbi simulate`: history.csv, envelope.csv, summary.json.
+/// `statics`: the quasi-static (y, M) maxima, for the dynamic amplification factors.
 pub fn run_files(
     dir: &Path,
     speed_kmh: f64,
     res: &crate::coupled::RunResult,
+    statics: Option<(f64, f64)>,
 ) -> Vec<(PathBuf, Vec<u8>)> {
     let f = |v: f64| format!("{v:.9e}");
     let mut header = vec!["t_s".to_string(), "x_front_m".to_string()];
@@ -171,6 +173,13 @@ pub fn run_files(
         "contact_loss": loss,
         "probes": probes,
     });
+    let mut summary = summary;
+    if let Some((ys, ms)) = statics {
+        summary["static_y_maxmax_m"] = serde_json::json!(ys);
+        summary["static_m_maxmax_nm"] = serde_json::json!(ms);
+        summary["daf_deflection"] = serde_json::json!(mx.deflection.value / ys);
+        summary["daf_moment"] = serde_json::json!(mx.moment.value / ms);
+    }
     let json = serde_json::to_vec_pretty(&summary).expect("serialising a JSON value");
     vec![
         (dir.join("history.csv"), history),

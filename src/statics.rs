@@ -68,3 +68,72 @@ pub fn moment_at(mesh: &Mesh, sys: &BridgeSystem, u: &[f64], x: f64) -> Option<f
     let curv: f64 = sh.ddn.iter().zip(ue).map(|(a, b)| a * b).sum();
     Some(-mesh.sections[loc.element].ei * curv)
 }
+
+/// Nodal deflections and bending moments (M = −EI w'', the two elements' end values averaged
+/// at interior nodes, as in the dynamic envelopes).
+pub fn nodal_fields(mesh: &Mesh, sys: &BridgeSystem, u: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let nn = mesh.nodes.len();
+    let w: Vec<f64> = sys
+        .dofs
+        .node_dofs
+        .iter()
+        .map(|d| d[0].map_or(0.0, |i| u[i]))
+        .collect();
+    let mut m = vec![0.0; nn];
+    let ne = mesh.element_count();
+    for e in 0..ne {
+        let h = mesh.element_length(e);
+        let ue = sys.dofs.gather(e, u);
+        let ei = mesh.sections[e].ei;
+        let end = |s: f64| {
+            -ei * element::shape(s, h)
+                .ddn
+                .iter()
+                .zip(&ue)
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+        };
+        m[e] += if e == 0 { end(0.0) } else { 0.5 * end(0.0) };
+        m[e + 1] += if e == ne - 1 {
+            end(1.0)
+        } else {
+            0.5 * end(1.0)
+        };
+    }
+    (w, m)
+}
+
+/// The quasi-static maxima of a crossing: max |y| and max |M| over the nodes and over the axle
+/// positions of every time step, with only the static axle loads (the denominators of the
+/// dynamic amplification factors DAF = dynamic / static).
+pub fn crossing_maxima(
+    mesh: &Mesh,
+    sys: &BridgeSystem,
+    vehicle: &crate::vehicle::VehicleSystem,
+    params: &crate::coupled::RunParams,
+) -> Result<(f64, f64)> {
+    if let Some(m) = mesh.rigid_body_mode() {
+        return Err(VbiError::Numerical(format!(
+            "static solve: the supports leave a rigid-body mode free: {m}"
+        )));
+    }
+    let mut fac = SpdFactor::new(sys, &sys.k)
+        .map_err(|e| VbiError::Numerical(format!("static solve: {e}")))?;
+    let t_exit = crate::coupled::exit_time(params, mesh.length() + vehicle.length())?;
+    let steps = (t_exit / params.dt).ceil() as usize;
+    let mut f = vec![0.0; sys.size()];
+    let (mut ym, mut mm) = (0.0f64, 0.0f64);
+    for k in 0..=steps {
+        let t = k as f64 * params.dt;
+        let xf = mesh.start() + params.speed * t + 0.5 * params.acceleration * t * t;
+        f.iter_mut().for_each(|v| *v = 0.0);
+        for ax in &vehicle.axles {
+            add_point_load(mesh, sys, xf - ax.offset, -ax.static_load, &mut f);
+        }
+        fac.solve_in_place(&mut f, 1);
+        let (w, m) = nodal_fields(mesh, sys, &f);
+        ym = w.iter().fold(ym, |a, v| a.max(v.abs()));
+        mm = m.iter().fold(mm, |a, v| a.max(v.abs()));
+    }
+    Ok((ym, mm))
+}

@@ -149,3 +149,30 @@ fn uniform_viscous_damping_is_detected_as_mass_proportional() {
         .mass_proportional_damping()
         .is_none());
 }
+
+#[test]
+fn quasi_static_crossing_maxima_match_the_central_load_formulas() {
+    // one load crossing a hinged span: max deflection P L³/(48 EI) and max moment P L/4, both
+    // with the load at midspan (a node here, and a time step lands the load on it)
+    use vbi::coupled::RunParams;
+    use vbi::vehicle::{MovingForce, Vehicle};
+    let p = 1.0e5;
+    let m = mesh(Support::Pinned, Support::Pinned, 20);
+    let sys = BridgeSystem::assemble(&m);
+    let v = Vehicle::MovingForce(MovingForce {
+        loads: vec![p],
+        offsets: vec![0.0],
+    })
+    .build(9.81);
+    let params = RunParams {
+        speed: 10.0,
+        dt: 0.05,
+        ..Default::default()
+    };
+    let (y, mm) = statics::crossing_maxima(&m, &sys, &v, &params).unwrap();
+    assert!(
+        (y / (p * L.powi(3) / (48.0 * EI)) - 1.0).abs() < 1e-10,
+        "{y}"
+    );
+    assert!((mm / (p * L / 4.0) - 1.0).abs() < 1e-10, "{mm}");
+}
