@@ -60,7 +60,7 @@ impl SpdFactor {
         let symbolic = factorize_symbolic_cholesky(
             a.symbolic(),
             Side::Upper,
-            SymmetricOrdering::Amd,
+            SymmetricOrdering::Identity,
             CholeskySymbolicParams::default(),
         )
         .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;

@@ -476,6 +476,7 @@ fn save(stem: &Path, fig: &impl Figure) -> Result<(), String> {
         let mut enc = ::png::Encoder::new(&mut bytes, SIZE.0, SIZE.1);
         enc.set_color(::png::ColorType::Rgb);
         enc.set_depth(::png::BitDepth::Eight);
+        enc.set_compression(::png::Compression::Fast);
         enc.write_header()
             .and_then(|mut w| w.write_image_data(&rgb))
             .map_err(|e| fail(&png, e.to_string()))?;
