@@ -59,7 +59,10 @@ pub fn mesh_study(case: &Case, elements: &[usize], speed_kmh: Option<f64>) -> Re
             let f = |k: usize| table.get(k).map_or(f64::NAN, |r| r.frequency_hz);
             let cf = |k: usize| table.get(k).and_then(|r| r.closed_form_hz);
             let (y, m) = if c.vehicle_model.is_some() {
-                let mx = maxima(&Scenario::from_case(&c, speed_kmh)?.run_with(Method::Fe)?);
+                // the maxima on the same 0.5 m grid for every mesh, not at each mesh's own nodes
+                let mut sc = Scenario::from_case(&c, speed_kmh)?;
+                sc.params.envelope_spacing = Some(0.5);
+                let mx = maxima(&sc.run_with(Method::Fe)?);
                 (mx.deflection.value, mx.moment.value)
             } else {
                 (f64::NAN, f64::NAN)

@@ -44,6 +44,9 @@ pub struct RunParams {
     pub snapshot_every: usize,
     /// record probe, vehicle and contact histories (a sweep needs only the envelopes)
     pub histories: bool,
+    /// envelopes on points this far apart (m) instead of at the nodes, so meshes can be compared
+    /// at the same x
+    pub envelope_spacing: Option<f64>,
 }
 
 impl Default for RunParams {
@@ -61,6 +64,7 @@ impl Default for RunParams {
             record_energy: false,
             snapshot_every: 0,
             histories: true,
+            envelope_spacing: None,
         }
     }
 }
@@ -427,6 +431,26 @@ pub fn simulate(
             .map(|_| Vec::with_capacity(cap))
             .collect::<Vec<Vec<f64>>>()
     };
+    // envelope points: the nodes, or an even grid read through the Hermite interpolation
+    let points: Vec<f64> = match params.envelope_spacing {
+        Some(dx) if dx > 0.0 => {
+            let k = (mesh.length() / dx).round().max(1.0) as usize;
+            (0..=k)
+                .map(|i| mesh.start() + mesh.length() * i as f64 / k as f64)
+                .collect()
+        }
+        _ => mesh.nodes.clone(),
+    };
+    let grid: Vec<Probe> = if params.envelope_spacing.is_some() {
+        points
+            .iter()
+            .map(|&x| Probe::new(mesh, sys, x).expect("grid points lie on the mesh"))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut field_w = vec![0.0; points.len()];
+    let mut field_m = vec![0.0; points.len()];
     let mut res = RunResult {
         times: Vec::with_capacity(cap),
         x_front: Vec::with_capacity(cap),
@@ -439,20 +463,20 @@ pub fn simulate(
         vehicle: series(nv),
         vehicle_names: vehicle.dof_names.clone(),
         contact_force: series(na),
-        nodes: mesh.nodes.clone(),
-        max_abs_deflection: vec![0.0; mesh.nodes.len()],
-        t_deflection: vec![0.0; mesh.nodes.len()],
-        max_abs_moment: vec![0.0; mesh.nodes.len()],
-        t_moment: vec![0.0; mesh.nodes.len()],
+        nodes: points.clone(),
+        max_abs_deflection: vec![0.0; points.len()],
+        t_deflection: vec![0.0; points.len()],
+        max_abs_moment: vec![0.0; points.len()],
+        t_moment: vec![0.0; points.len()],
         deflection_max_x: Vec::with_capacity(cap),
         moment_max_x: Vec::with_capacity(cap),
         energy: Vec::with_capacity(if params.record_energy { cap } else { 0 }),
         snapshot_times: Vec::with_capacity(n_snap),
         snapshot_deflection: (0..n_snap)
-            .map(|_| Vec::with_capacity(mesh.nodes.len()))
+            .map(|_| Vec::with_capacity(points.len()))
             .collect(),
         snapshot_moment: (0..n_snap)
-            .map(|_| Vec::with_capacity(mesh.nodes.len()))
+            .map(|_| Vec::with_capacity(points.len()))
             .collect(),
         contact_loss: None,
         t_exit,
@@ -522,10 +546,22 @@ pub fn simulate(
             node_moment[e] += if e == 0 { m0 } else { 0.5 * m0 };
             node_moment[e + 1] += if e == ne - 1 { m1 } else { 0.5 * m1 };
         }
+        if grid.is_empty() {
+            for i in 0..node_w.len() {
+                field_w[i] = y[node_w[i]];
+                field_m[i] = node_moment[i];
+            }
+        } else {
+            for (i, p) in grid.iter().enumerate() {
+                let (w, m, _) = p.read(y);
+                field_w[i] = w;
+                field_m[i] = m;
+            }
+        }
         let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
-        for i in 0..node_w.len() {
-            let w = y[node_w[i]].abs();
-            let m = node_moment[i].abs();
+        for i in 0..field_w.len() {
+            let w = field_w[i].abs();
+            let m = field_m[i].abs();
             if !(w.is_finite() && m.is_finite()) {
                 return Err(VbiError::Numerical(format!("the state became non-finite at step {step} (t = {t:.6} s), node {i} at x = {} m", res.nodes[i])));
             }
@@ -551,8 +587,8 @@ pub fn simulate(
         if params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every) {
             let k = res.snapshot_times.len();
             res.snapshot_times.push(t);
-            res.snapshot_deflection[k].extend(node_w.iter().map(|&d| y[d]));
-            res.snapshot_moment[k].extend_from_slice(&node_moment);
+            res.snapshot_deflection[k].extend_from_slice(&field_w);
+            res.snapshot_moment[k].extend_from_slice(&field_m);
         }
         Ok(())
     };

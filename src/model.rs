@@ -271,6 +271,7 @@ impl Scenario {
             record_energy: false,
             snapshot_every: 0,
             histories: true,
+            envelope_spacing: None,
         };
         params.validate().map_err(|e| match e {
             VbiError::Input { key, message, .. } => VbiError::input(&file, &key, message),
