@@ -1,5 +1,6 @@
 //! The seed's critical-speed search (§4, §5 steps 1–4): the paper's maxima over a speed grid,
-//! then a golden-section refinement around the grid maxima of y_maxmax and M_maxmax.
+//! then a Brent refinement (golden section with parabolic steps) around the grid maxima of
+//! y_maxmax and M_maxmax.
 
 use crate::error::{Result, VbiError};
 use crate::model::{Method, Scenario};
@@ -86,42 +87,85 @@ pub fn evaluate(sc: &Scenario, method: Method, kmh: f64) -> Result<Maxima> {
     Ok(maxima(&s.run_with(method)?))
 }
 
-/// Golden-section search for the maximum of `f` on [a, b] to a bracket narrower than `tol`.
-fn golden_max(
+/// Brent's method (golden section with parabolic steps; Brent, *Algorithms for Minimization
+/// without Derivatives*, 1973, ch. 5) for the maximum of `f` on [a, b], started from the grid
+/// point `x0` whose value `f0` is known, until the bracket around the best point is ~`tol` wide.
+fn brent_max(
     mut f: impl FnMut(f64) -> Result<(f64, Maxima)>,
     mut a: f64,
     mut b: f64,
+    x0: (f64, f64, Maxima),
     tol: f64,
 ) -> Result<(f64, Maxima, usize)> {
-    let r = (5f64.sqrt() - 1.0) / 2.0;
-    let mut c = b - r * (b - a);
-    let mut d = a + r * (b - a);
-    let (mut fc, mut mc) = f(c)?;
-    let (mut fd, mut md) = f(d)?;
-    let mut runs = 2;
-    while b - a > tol {
-        if fc >= fd {
-            b = d;
-            d = c;
-            fd = fc;
-            md = mc;
-            c = b - r * (b - a);
-            (fc, mc) = f(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            mc = md;
-            d = a + r * (b - a);
-            (fd, md) = f(d)?;
+    const CGOLD: f64 = 0.381_966_011_250_105;
+    let (mut x, fx0, mut mx) = x0;
+    // minimise g = −f
+    let (mut w, mut v) = (x, x);
+    let (mut fx, mut fw, mut fv) = (-fx0, -fx0, -fx0);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    let tol1 = 0.25 * tol;
+    let mut runs = 0;
+    loop {
+        let xm = 0.5 * (a + b);
+        if (x - xm).abs() <= 2.0 * tol1 - 0.5 * (b - a) || runs > 60 {
+            return Ok((x, mx, runs));
         }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let e_old = e;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < 2.0 * tol1 || b - u < 2.0 * tol1 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let (fu_pos, mu) = f(u)?;
+        let fu = -fu_pos;
         runs += 1;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx, mx) = (u, fu, mu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
     }
-    Ok(if fc >= fd {
-        (c, mc, runs)
-    } else {
-        (d, md, runs)
-    })
 }
 
 /// Run the sweep in parallel over speeds, then refine both critical speeds (in parallel).
@@ -161,10 +205,16 @@ pub fn sweep(
                 0,
             ));
         }
-        let (v, at, runs) = golden_max(
+        let start = (
+            points[k].speed_kmh,
+            value(&points[k].maxima),
+            points[k].maxima,
+        );
+        let (v, at, runs) = brent_max(
             |v| evaluate(sc, method, v).map(|m| (value(&m), m)),
             lo,
             hi,
+            start,
             params.tolerance_kmh,
         )?;
         // the refinement must not lose to the grid point it started from
@@ -198,7 +248,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn golden_section_finds_a_parabola_peak() {
+    fn brent_finds_smooth_and_kinked_peaks() {
         let dummy = Maxima {
             deflection: crate::response::Peak {
                 value: 0.0,
@@ -213,10 +263,29 @@ mod tests {
                 x_cg: 0.0,
             },
         };
-        let (v, _, runs) =
-            golden_max(|v| Ok((-(v - 91.23f64).powi(2), dummy)), 90.0, 92.0, 0.01).unwrap();
+        // a parabola is found by the first parabolic step, a kinked peak by the golden steps
+        let f = |v: f64| -(v - 91.23f64).powi(2);
+        let (v, _, runs) = brent_max(
+            |v| Ok((f(v), dummy)),
+            90.0,
+            92.0,
+            (91.0, f(91.0), dummy),
+            0.01,
+        )
+        .unwrap();
         assert!((v - 91.23).abs() < 0.01, "{v}");
-        assert!(runs < 20);
+        assert!(runs < 12, "{runs}");
+        let g = |v: f64| -(v - 90.37f64).abs();
+        let (v, _, runs) = brent_max(
+            |v| Ok((g(v), dummy)),
+            89.0,
+            91.0,
+            (90.0, g(90.0), dummy),
+            0.01,
+        )
+        .unwrap();
+        assert!((v - 90.37).abs() < 0.01, "{v}");
+        assert!(runs < 30, "{runs}");
     }
 
     #[test]
