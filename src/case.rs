@@ -11,6 +11,9 @@ use std::path::{Path, PathBuf};
 /// The embedded default: the seed paper's §5 bridge.
 pub const SEED_CASE: &str = include_str!("seed_case.toml");
 
+/// The largest mesh a case may ask for (a 2 million element crossing needs a few GB).
+pub const MAX_ELEMENTS: usize = 2_000_000;
+
 /// Name used in messages for the embedded case.
 pub const SEED_CASE_NAME: &str = "<embedded seed case>";
 
@@ -324,6 +327,15 @@ impl Case {
                     return Err(err(
                         "bridge.elements_per_span",
                         format!("= {n}: expected a whole number from 1 to 1000000"),
+                    ))
+                }
+                Some(n) if n as u128 * spans.len() as u128 > MAX_ELEMENTS as u128 => {
+                    return Err(err(
+                        "bridge.elements_per_span",
+                        format!(
+                            "= {n} on {} spans: more than {MAX_ELEMENTS} elements in all",
+                            spans.len()
+                        ),
                     ))
                 }
                 _ => {}
