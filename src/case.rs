@@ -618,15 +618,10 @@ mod tests {
         let e = parse(&GOOD.replace("I = 1.0", "I = 1.0\nEe = 3.0")).unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains("Ee") && msg.contains("case.toml:6"), "{msg}");
-        let huge = GOOD.replace("spans = [10.0]", "spans = [10.0, 10.0, 10.0]").replace("\"pinned\", {", "\"pinned\", \"pinned\", \"pinned\", {").replace("elements_per_span = 4", "elements_per_span = 1000000");
-        let e = parse(&huge).unwrap_err();
-        assert!(e.to_string().contains("elements in all"), "{e}");
-        let e = parse(&GOOD.replace("mass_per_length", "mass_per_lenght")).unwrap_err();
-        assert!(
-            e.to_string().contains("did you mean `mass_per_length`?"),
-            "{e}"
-        );
-        let huge = GOOD.replace("spans = [10.0]", "spans = [10.0, 10.0, 10.0]").replace("\"pinned\", {", "\"pinned\", \"pinned\", \"pinned\", {").replace("elements_per_span = 4", "elements_per_span = 1000000");
+        let huge = GOOD
+            .replace("spans = [10.0]", "spans = [10.0, 10.0, 10.0]")
+            .replace("\"pinned\", {", "\"pinned\", \"pinned\", \"pinned\", {")
+            .replace("elements_per_span = 4", "elements_per_span = 1000000");
         let e = parse(&huge).unwrap_err();
         assert!(e.to_string().contains("elements in all"), "{e}");
         let e = parse(&GOOD.replace("mass_per_length", "mass_per_lenght")).unwrap_err();
