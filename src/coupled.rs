@@ -152,6 +152,59 @@ pub struct RunResult {
     pub dt: f64,
 }
 
+impl RunResult {
+    /// Buffers for a run of `steps` steps with envelopes at `points`, sized up front so the time
+    /// loop never reallocates them.
+    pub fn empty(
+        params: &RunParams,
+        vehicle: &VehicleSystem,
+        points: &[f64],
+        steps: usize,
+        snapshots: usize,
+        t_exit: f64,
+    ) -> RunResult {
+        let cap = steps + 1;
+        let series = |k: usize| {
+            (0..k)
+                .map(|_| Vec::with_capacity(cap))
+                .collect::<Vec<Vec<f64>>>()
+        };
+        let np = params.probes.len();
+        RunResult {
+            times: Vec::with_capacity(cap),
+            x_front: Vec::with_capacity(cap),
+            probes: params.probes.clone(),
+            probe_deflection: series(np),
+            probe_velocity: series(np),
+            probe_acceleration: series(np),
+            probe_moment: series(np),
+            probe_shear: series(np),
+            vehicle: series(vehicle.dofs()),
+            vehicle_names: vehicle.dof_names.clone(),
+            contact_force: series(vehicle.axles.len()),
+            nodes: points.to_vec(),
+            max_abs_deflection: vec![0.0; points.len()],
+            t_deflection: vec![0.0; points.len()],
+            max_abs_moment: vec![0.0; points.len()],
+            t_moment: vec![0.0; points.len()],
+            deflection_max_x: Vec::with_capacity(cap),
+            moment_max_x: Vec::with_capacity(cap),
+            energy: Vec::with_capacity(if params.record_energy { cap } else { 0 }),
+            snapshot_times: Vec::with_capacity(snapshots),
+            snapshot_deflection: (0..snapshots)
+                .map(|_| Vec::with_capacity(points.len()))
+                .collect(),
+            snapshot_moment: (0..snapshots)
+                .map(|_| Vec::with_capacity(points.len()))
+                .collect(),
+            contact_loss: None,
+            t_exit,
+            cg_offset: vehicle.cg_offset,
+            dt: params.dt,
+        }
+    }
+}
+
 /// One element's share of a probe reading: padded DOFs, N for w, −EI N''/count for M,
 /// −EI N'''/count for the shear V = dM/dx, 1/count.
 type ProbePart = (usize, [usize; 4], [f64; 4], [f64; 4], [f64; 4], f64);
@@ -421,16 +474,9 @@ pub fn simulate(
             })
         })
         .collect::<Result<_>>()?;
-    let np = probes.len();
-    let cap = steps + 1;
     let n_snap = steps
         .checked_div(params.snapshot_every)
         .map_or(0, |k| k + 1);
-    let series = |k: usize| {
-        (0..k)
-            .map(|_| Vec::with_capacity(cap))
-            .collect::<Vec<Vec<f64>>>()
-    };
     // envelope points: the nodes, or an even grid read through the Hermite interpolation
     let points: Vec<f64> = match params.envelope_spacing {
         Some(dx) if dx > 0.0 => {
@@ -451,38 +497,7 @@ pub fn simulate(
     };
     let mut field_w = vec![0.0; points.len()];
     let mut field_m = vec![0.0; points.len()];
-    let mut res = RunResult {
-        times: Vec::with_capacity(cap),
-        x_front: Vec::with_capacity(cap),
-        probes: params.probes.clone(),
-        probe_deflection: series(np),
-        probe_velocity: series(np),
-        probe_acceleration: series(np),
-        probe_moment: series(np),
-        probe_shear: series(np),
-        vehicle: series(nv),
-        vehicle_names: vehicle.dof_names.clone(),
-        contact_force: series(na),
-        nodes: points.clone(),
-        max_abs_deflection: vec![0.0; points.len()],
-        t_deflection: vec![0.0; points.len()],
-        max_abs_moment: vec![0.0; points.len()],
-        t_moment: vec![0.0; points.len()],
-        deflection_max_x: Vec::with_capacity(cap),
-        moment_max_x: Vec::with_capacity(cap),
-        energy: Vec::with_capacity(if params.record_energy { cap } else { 0 }),
-        snapshot_times: Vec::with_capacity(n_snap),
-        snapshot_deflection: (0..n_snap)
-            .map(|_| Vec::with_capacity(points.len()))
-            .collect(),
-        snapshot_moment: (0..n_snap)
-            .map(|_| Vec::with_capacity(points.len()))
-            .collect(),
-        contact_loss: None,
-        t_exit,
-        cg_offset: vehicle.cg_offset,
-        dt: params.dt,
-    };
+    let mut res = RunResult::empty(params, vehicle, &points, steps, n_snap, t_exit);
     let mut node_moment = vec![0.0; mesh.nodes.len()];
     let elem_dofs: Vec<[usize; 4]> = (0..mesh.element_count())
         .map(|e| sys.dofs.element(e).map(|d| d.unwrap_or(n)))

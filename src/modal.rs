@@ -294,40 +294,7 @@ pub fn simulate_modal(
         .map(|&x| (1..=n).map(|i| basis.shape(i, x)).collect())
         .collect();
     let np = params.probes.len();
-    let cap = steps + 1;
-    let series = |k: usize| {
-        (0..k)
-            .map(|_| Vec::with_capacity(cap))
-            .collect::<Vec<Vec<f64>>>()
-    };
-    let mut res = RunResult {
-        times: Vec::with_capacity(cap),
-        x_front: Vec::with_capacity(cap),
-        probes: params.probes.clone(),
-        probe_deflection: series(np),
-        probe_velocity: series(np),
-        probe_acceleration: series(np),
-        probe_moment: series(np),
-        probe_shear: series(np),
-        vehicle: series(nv),
-        vehicle_names: vehicle.dof_names.clone(),
-        contact_force: series(na),
-        nodes: nodes.clone(),
-        max_abs_deflection: vec![0.0; nodes.len()],
-        t_deflection: vec![0.0; nodes.len()],
-        max_abs_moment: vec![0.0; nodes.len()],
-        t_moment: vec![0.0; nodes.len()],
-        deflection_max_x: Vec::with_capacity(cap),
-        moment_max_x: Vec::with_capacity(cap),
-        energy: vec![],
-        snapshot_times: vec![],
-        snapshot_deflection: vec![],
-        snapshot_moment: vec![],
-        contact_loss: None,
-        t_exit,
-        cg_offset: vehicle.cg_offset,
-        dt: params.dt,
-    };
+    let mut res = RunResult::empty(params, vehicle, &nodes, steps, 0, t_exit);
     let dim = 2 * (n + nv);
     let mut x = vec![0.0; dim];
     let mut dx = vec![0.0; dim];
