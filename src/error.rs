@@ -62,14 +62,17 @@ impl fmt::Display for VbiError {
                 key,
                 message,
             } => {
-                write!(f, "{file}")?;
-                if let Some(l) = line {
-                    write!(f, ":{l}")?;
+                if !file.is_empty() {
+                    write!(f, "{file}")?;
+                    if let Some(l) = line {
+                        write!(f, ":{l}")?;
+                    }
+                    write!(f, ": ")?;
                 }
                 if key.is_empty() {
-                    write!(f, ": {message}")
+                    write!(f, "{message}")
                 } else {
-                    write!(f, ": `{key}`: {message}")
+                    write!(f, "`{key}`: {message}")
                 }
             }
             VbiError::Usage(m) => write!(f, "usage: {m}"),

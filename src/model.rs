@@ -277,6 +277,18 @@ impl Scenario {
             VbiError::Input { key, message, .. } => VbiError::input(&file, &key, message),
             other => other,
         })?;
+        // a decelerating vehicle must still leave the bridge
+        crate::coupled::exit_time(&params, mesh.length() + built.length()).map_err(
+            |e| match e {
+                VbiError::Input { key, message, .. } => VbiError::Input {
+                    file: file.clone(),
+                    line: None,
+                    key,
+                    message,
+                },
+                other => other,
+            },
+        )?;
         let mut warnings = Vec::new();
         let nm = crate::newmark::Newmark::new(params.beta, params.gamma, params.dt)?;
         if !nm.unconditionally_stable() {

@@ -205,6 +205,11 @@ fn bad_runs_exit_2_and_write_nothing() {
             "vehicle.model",
         ),
         (
+            "stop",
+            seed.replace("dt = 0.001\n", "dt = 0.001\nacceleration = -5.0\n"),
+            "run.acceleration",
+        ),
+        (
             "key",
             seed.replace(
                 "preset = \"seed-half-car\"",
