@@ -205,6 +205,56 @@ impl RunResult {
     }
 }
 
+impl RunResult {
+    /// Fold one instant's fields (deflection `w`, moment `m` at the envelope points) into the
+    /// envelopes, the seed's y_max^x(t) and M_max^x(t), and, when `snapshot`, the kept fields.
+    /// Err(i) names the first point whose value is not finite.
+    pub fn record_fields(
+        &mut self,
+        t: f64,
+        w: &[f64],
+        m: &[f64],
+        snapshot: bool,
+    ) -> std::result::Result<(), usize> {
+        let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
+        for i in 0..w.len() {
+            let (wa, ma) = (w[i].abs(), m[i].abs());
+            if !(wa.is_finite() && ma.is_finite()) {
+                return Err(i);
+            }
+            if wa > self.max_abs_deflection[i] {
+                self.max_abs_deflection[i] = wa;
+                self.t_deflection[i] = t;
+            }
+            if ma > self.max_abs_moment[i] {
+                self.max_abs_moment[i] = ma;
+                self.t_moment[i] = t;
+            }
+            if wa > ymax {
+                (ymax, yx) = (wa, self.nodes[i]);
+            }
+            if ma > mmax {
+                (mmax, mx) = (ma, self.nodes[i]);
+            }
+        }
+        self.deflection_max_x.push((ymax, yx));
+        self.moment_max_x.push((mmax, mx));
+        if snapshot {
+            let k = self.snapshot_times.len();
+            self.snapshot_times.push(t);
+            // buffers sized up front by `empty` are filled in place; otherwise they grow here
+            if k < self.snapshot_deflection.len() {
+                self.snapshot_deflection[k].extend_from_slice(w);
+                self.snapshot_moment[k].extend_from_slice(m);
+            } else {
+                self.snapshot_deflection.push(w.to_vec());
+                self.snapshot_moment.push(m.to_vec());
+            }
+        }
+        Ok(())
+    }
+}
+
 /// One element's share of a probe reading: padded DOFs, N for w, −EI N''/count for M,
 /// −EI N'''/count for the shear V = dM/dx, 1/count.
 type ProbePart = (usize, [usize; 4], [f64; 4], [f64; 4], [f64; 4], f64);
@@ -573,38 +623,14 @@ pub fn simulate(
                 field_m[i] = m;
             }
         }
-        let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
-        for i in 0..field_w.len() {
-            let w = field_w[i].abs();
-            let m = field_m[i].abs();
-            if !(w.is_finite() && m.is_finite()) {
-                return Err(VbiError::Numerical(format!("the state became non-finite at step {step} (t = {t:.6} s), node {i} at x = {} m", res.nodes[i])));
-            }
-            if w > res.max_abs_deflection[i] {
-                res.max_abs_deflection[i] = w;
-                res.t_deflection[i] = t;
-            }
-            if m > res.max_abs_moment[i] {
-                res.max_abs_moment[i] = m;
-                res.t_moment[i] = t;
-            }
-            if w > ymax {
-                ymax = w;
-                yx = res.nodes[i];
-            }
-            if m > mmax {
-                mmax = m;
-                mx = res.nodes[i];
-            }
-        }
-        res.deflection_max_x.push((ymax, yx));
-        res.moment_max_x.push((mmax, mx));
-        if params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every) {
-            let k = res.snapshot_times.len();
-            res.snapshot_times.push(t);
-            res.snapshot_deflection[k].extend_from_slice(&field_w);
-            res.snapshot_moment[k].extend_from_slice(&field_m);
-        }
+        let snapshot = params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every);
+        res.record_fields(t, &field_w, &field_m, snapshot)
+            .map_err(|i| {
+                VbiError::Numerical(format!(
+                    "the state became non-finite at step {step} (t = {t:.6} s), at x = {} m",
+                    res.nodes[i]
+                ))
+            })?;
         Ok(())
     };
     let mut forces = vec![0.0; na];

@@ -295,6 +295,8 @@ pub fn simulate_modal(
         .collect();
     let np = params.probes.len();
     let mut res = RunResult::empty(params, vehicle, &nodes, steps, 0, t_exit);
+    let mut field_w = vec![0.0; nodes.len()];
+    let mut field_m = vec![0.0; nodes.len()];
     let dim = 2 * (n + nv);
     let mut x = vec![0.0; dim];
     let mut dx = vec![0.0; dim];
@@ -379,52 +381,15 @@ pub fn simulate_modal(
                 res.contact_loss = Some(ContactLoss { axle: a, t, x: xa });
             }
         }
-        let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
         for (i, tab) in grid.iter().enumerate() {
-            let w = tab
-                .iter()
-                .zip(q)
-                .map(|(p, qk)| p[0] * qk)
-                .sum::<f64>()
-                .abs();
-            let m = (ei * tab.iter().zip(q).map(|(p, qk)| p[2] * qk).sum::<f64>()).abs();
-            if !(w.is_finite() && m.is_finite()) {
-                return Err(VbiError::Numerical(format!(
-                    "modal state became non-finite at t = {t:.6} s"
-                )));
-            }
-            if w > res.max_abs_deflection[i] {
-                res.max_abs_deflection[i] = w;
-                res.t_deflection[i] = t;
-            }
-            if m > res.max_abs_moment[i] {
-                res.max_abs_moment[i] = m;
-                res.t_moment[i] = t;
-            }
-            if w > ymax {
-                ymax = w;
-                yx = nodes[i];
-            }
-            if m > mmax {
-                mmax = m;
-                mx = nodes[i];
-            }
+            field_w[i] = tab.iter().zip(q).map(|(p, qk)| p[0] * qk).sum();
+            field_m[i] = -ei * tab.iter().zip(q).map(|(p, qk)| p[2] * qk).sum::<f64>();
         }
-        res.deflection_max_x.push((ymax, yx));
-        res.moment_max_x.push((mmax, mx));
-        if params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every) {
-            res.snapshot_times.push(t);
-            res.snapshot_deflection.push(
-                grid.iter()
-                    .map(|tab| tab.iter().zip(q).map(|(p, qk)| p[0] * qk).sum())
-                    .collect(),
-            );
-            res.snapshot_moment.push(
-                grid.iter()
-                    .map(|tab| -ei * tab.iter().zip(q).map(|(p, qk)| p[2] * qk).sum::<f64>())
-                    .collect(),
-            );
-        }
+        let snapshot = params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every);
+        res.record_fields(t, &field_w, &field_m, snapshot)
+            .map_err(|_| {
+                VbiError::Numerical(format!("modal state became non-finite at t = {t:.6} s"))
+            })?;
     }
     Ok(res)
 }
