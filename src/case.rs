@@ -33,6 +33,9 @@ pub struct Case {
     /// Where the case came from (for messages and relative paths); not a file key.
     #[serde(skip)]
     pub source: CaseSource,
+    /// The case text as read (for line numbers in later messages); not a file key.
+    #[serde(skip)]
+    pub text: String,
 }
 
 /// The origin of a case: a file on disk, or the embedded seed case.
@@ -119,6 +122,8 @@ pub struct RunSpec {
     pub probes: Option<Vec<f64>>,
     /// include v ∂y/∂x in the tyre's road velocity (default true)
     pub convective: Option<bool>,
+    /// "left-to-right" (default) or "right-to-left"
+    pub direction: Option<crate::direction::Direction>,
 }
 
 /// `[bridge.rayleigh]`: `alpha` (1/s) and/or `beta` (s), or `ratio` with `modes = [i, j]`.
@@ -216,6 +221,7 @@ impl Case {
         let name = source.name();
         let mut case: Case = parse_toml(text, &name)?;
         case.source = source;
+        case.text = text.to_string();
         case.validate(text)?;
         if let Some(t) = &case.vehicle {
             case.vehicle_model = Some(crate::vehicle::Vehicle::from_table(t, &name, text)?);
@@ -224,12 +230,23 @@ impl Case {
         Ok(case)
     }
 
+    /// An input error about `key` (a path such as `run.probes`) with this case's file and the
+    /// key's line.
+    pub fn error(&self, key: &str, message: impl Into<String>) -> VbiError {
+        VbiError::Input {
+            file: self.source.name(),
+            line: key_line(&self.text, key),
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+
     /// Check every value for physical sense; errors name the file, line, key, value and unit.
     pub fn validate(&self, text: &str) -> Result<()> {
         let file = self.source.name();
         let err = |key: &str, msg: String| VbiError::Input {
             file: file.clone(),
-            line: key_line(text, "bridge", key.rsplit('.').next().unwrap_or(key)),
+            line: key_line(text, key),
             key: key.to_string(),
             message: msg,
         };
@@ -344,11 +361,7 @@ impl Case {
         if let Some(r) = &b.rayleigh {
             let err = |key: &str, msg: String| VbiError::Input {
                 file: file.clone(),
-                line: key_line(
-                    text,
-                    "bridge.rayleigh",
-                    key.rsplit('.').next().unwrap_or(key),
-                ),
+                line: key_line(text, key),
                 key: key.to_string(),
                 message: msg,
             };
@@ -399,7 +412,7 @@ impl Case {
         let file = self.source.name();
         let err = |section: &str, key: &str, msg: String| VbiError::Input {
             file: file.clone(),
-            line: key_line(text, section, key),
+            line: key_line(text, &format!("{section}.{key}")),
             key: format!("{section}.{key}"),
             message: msg,
         };
@@ -496,7 +509,10 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
         VbiError::Input {
             file: file.to_string(),
             line,
-            key: String::new(),
+            key: e
+                .span()
+                .and_then(|s| key_at(text, s.start))
+                .unwrap_or_default(),
             message: with_suggestion(&e.message().trim().replace('\n', " ")),
         }
     })
@@ -537,28 +553,80 @@ fn edit_distance(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
-/// The 1-based line where `key = …` is written inside `[section]`, found by a plain scan (for
-/// messages about values that parsed but make no physical sense).
-pub fn key_line(text: &str, section: &str, key: &str) -> Option<usize> {
-    let mut current = String::new();
-    for (n, raw) in text.lines().enumerate() {
-        let line = raw.trim();
-        if line.starts_with('[') {
-            current = line
-                .trim_matches(|c| c == '[' || c == ']')
-                .trim()
-                .to_string();
-            continue;
-        }
-        if current == section {
-            if let Some((k, _)) = line.split_once('=') {
-                if k.trim().trim_matches('"') == key {
-                    return Some(n + 1);
-                }
-            }
+/// The dotted path (`bridge.supports[1]`, `run.direction`) of the innermost key or value whose
+/// source span contains byte `pos`: names the key a deserializer error points at.
+pub fn key_at(text: &str, pos: usize) -> Option<String> {
+    use toml::de::{DeTable, DeValue};
+    use toml::Spanned;
+    let inside = |r: std::ops::Range<usize>| r.start <= pos && pos < r.end.max(r.start + 1);
+    // a standard table's span is only its header, so tables are searched, not span-tested
+    fn in_value(
+        v: &Spanned<DeValue>,
+        inside: &dyn Fn(std::ops::Range<usize>) -> bool,
+    ) -> Option<String> {
+        match v.get_ref() {
+            DeValue::Table(t) => in_table(t, inside),
+            DeValue::Array(items) => items
+                .iter()
+                .enumerate()
+                .find_map(|(i, item)| match in_value(item, inside) {
+                    Some(sub) => Some(format!("[{i}].{sub}")),
+                    None => inside(item.span()).then(|| format!("[{i}]")),
+                }),
+            _ => None,
         }
     }
-    None
+    fn in_table(t: &DeTable, inside: &dyn Fn(std::ops::Range<usize>) -> bool) -> Option<String> {
+        t.iter().find_map(|(k, v)| {
+            let name = k.get_ref();
+            match in_value(v, inside) {
+                Some(sub) if sub.starts_with('[') => Some(format!("{name}{sub}")),
+                Some(sub) => Some(format!("{name}.{sub}")),
+                None => (inside(k.span()) || inside(v.span())).then(|| name.to_string()),
+            }
+        })
+    }
+    let doc = DeTable::parse(text).ok()?;
+    in_table(doc.get_ref(), &inside)
+}
+
+/// The 1-based line where the value at `path` is written, e.g. `bridge.E`, `run.probes`,
+/// `bridge.supports[2]`, `vehicle.axles[1].load` — found in toml's spans, so keys in inline
+/// tables, dotted keys and arrays of tables are found too. A path that is only partly present
+/// (a missing key) gives the line of its deepest present table; `None` when nothing matches or
+/// the text does not parse.
+pub fn key_line(text: &str, path: &str) -> Option<usize> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let line =
+        |span: std::ops::Range<usize>| 1 + text[..span.start.min(text.len())].matches('\n').count();
+    let mut table = doc.get_ref();
+    let mut found = None;
+    for seg in path.split('.').filter(|s| !s.is_empty()) {
+        let (name, index) = match seg.split_once('[') {
+            Some((n, rest)) => (n, rest.trim_end_matches(']').parse::<usize>().ok()),
+            None => (seg, None),
+        };
+        let Some((key, value)) = table.iter().find(|(k, _)| k.get_ref().as_ref() == name) else {
+            break;
+        };
+        found = Some(line(key.span()));
+        let mut value = value;
+        if let (Some(i), DeValue::Array(items)) = (index, value.get_ref()) {
+            match items.get(i) {
+                Some(item) => {
+                    found = Some(line(item.span()));
+                    value = item;
+                }
+                None => break,
+            }
+        }
+        match value.get_ref() {
+            DeValue::Table(t) => table = t,
+            _ => break,
+        }
+    }
+    found
 }
 
 #[cfg(test)]
@@ -592,11 +660,43 @@ mod tests {
         );
     }
 
+    /// Lines come from toml's spans: inline tables, dotted keys, arrays of tables and
+    /// multi-line arrays are found where a line scan would miss them.
+    #[test]
+    fn key_lines_follow_the_toml_structure() {
+        let text = "title = \"t\"\n\
+            run.dt = 0.001\n\
+            bridge = { E = 1e9,\n  I = 2.0 }\n\
+            [vehicle]\n\
+            loads = [\n  1.0,\n  2.0,\n]\n\
+            [[axle]]\nload = 1.0\n\
+            [[axle]]\nload = 2.0\n\
+            [road]\nrough = { class = \"A\" }\n";
+        for (path, line) in [
+            ("title", Some(1)),
+            ("run.dt", Some(2)),
+            ("bridge.E", Some(3)),
+            ("bridge.I", Some(4)),
+            ("vehicle", Some(5)),
+            ("vehicle.loads", Some(6)),
+            ("vehicle.loads[1]", Some(8)),
+            ("axle[0].load", Some(11)),
+            ("axle[1].load", Some(13)),
+            ("road.rough.class", Some(15)),
+            ("road.speed", Some(14)),
+            ("nothing.here", None),
+        ] {
+            assert_eq!(key_line(text, path), line, "{path}");
+        }
+        assert_eq!(key_line("not = toml = at all", "not"), None);
+    }
+
     #[test]
     fn bad_inputs_name_the_key() {
         let cases = [
             (GOOD.replace("E = 1e9", "E = -1e9"), "bridge.E", Some(4)),
-            (GOOD.replace("E = 1e9\n", ""), "bridge.E", None),
+            // a missing key points at its table's header
+            (GOOD.replace("E = 1e9\n", ""), "bridge.E", Some(1)),
             (
                 GOOD.replace("elements_per_span = 4", "elements_per_span = 0"),
                 "bridge.elements_per_span",

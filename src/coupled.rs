@@ -11,6 +11,7 @@
 
 use crate::assembly::BridgeSystem;
 use crate::contact::ContactPoint;
+pub use crate::direction::Direction;
 use crate::element;
 use crate::error::{Result, VbiError};
 use crate::factor::SpdFactor;
@@ -47,6 +48,16 @@ pub struct RunParams {
     /// envelopes on points this far apart (m) instead of at the nodes, so meshes can be compared
     /// at the same x
     pub envelope_spacing: Option<f64>,
+    /// which end the vehicle enters from
+    pub direction: Direction,
+}
+
+impl RunParams {
+    /// Deck coordinate at time t of the axle `offset` metres behind the front axle.
+    pub fn axle_x(&self, mesh: &Mesh, t: f64, offset: f64) -> f64 {
+        let s = self.speed * t + 0.5 * self.acceleration * t * t;
+        self.direction.position(mesh.start(), mesh.end(), s, offset)
+    }
 }
 
 impl Default for RunParams {
@@ -65,6 +76,7 @@ impl Default for RunParams {
             snapshot_every: 0,
             histories: true,
             envelope_spacing: None,
+            direction: Direction::LeftToRight,
         }
     }
 }
@@ -118,6 +130,7 @@ pub struct ContactLoss {
 #[derive(Debug, Clone)]
 pub struct RunResult {
     pub times: Vec<f64>,
+    /// deck coordinate of the front axle, m
     pub x_front: Vec<f64>,
     pub probes: Vec<f64>,
     /// [probe][step]
@@ -148,7 +161,10 @@ pub struct RunResult {
     pub snapshot_moment: Vec<Vec<f64>>,
     pub contact_loss: Option<ContactLoss>,
     pub t_exit: f64,
+    /// x_front − x_cg: the c.g.'s offset behind the front axle along +x (negative when the
+    /// vehicle travels right to left), m
     pub cg_offset: f64,
+    pub direction: Direction,
     pub dt: f64,
 }
 
@@ -199,7 +215,8 @@ impl RunResult {
                 .collect(),
             contact_loss: None,
             t_exit,
-            cg_offset: vehicle.cg_offset,
+            cg_offset: params.direction.sign() * vehicle.cg_offset,
+            direction: params.direction,
             dt: params.dt,
         }
     }
@@ -380,14 +397,15 @@ fn initial_acceleration(
     mesh: &Mesh,
     sys: &BridgeSystem,
     vehicle: &VehicleSystem,
-    x0: f64,
+    direction: Direction,
     ydd: &mut [f64],
 ) -> Result<()> {
     let n = sys.size();
     let mut f = vec![0.0; n];
     let mut rigid: Vec<(ContactPoint, f64)> = Vec::new();
     for ax in &vehicle.axles {
-        if let Some(c) = ContactPoint::at(mesh, &sys.dofs, x0 - ax.offset) {
+        let x = direction.position(mesh.start(), mesh.end(), 0.0, ax.offset);
+        if let Some(c) = ContactPoint::at(mesh, &sys.dofs, x) {
             for k in 0..4 {
                 if c.dofs[k] < n {
                     f[c.dofs[k]] -= c.n[k] * ax.static_load;
@@ -403,7 +421,8 @@ fn initial_acceleration(
     }
     let mut fac = SpdFactor::with_columns(sys, &sys.m, 1 + rigid.len()).map_err(|e| {
         VbiError::Numerical(format!(
-            "the bridge mass matrix is not positive definite ({e})"
+            "the bridge mass matrix is not positive definite {}",
+            e.explain(mesh, sys)
         ))
     })?;
     let m = rigid.len();
@@ -470,7 +489,8 @@ pub fn simulate(
     let a_vals = sys.combine(&[(1.0, &sys.k), (nm.a0, &sys.m), (nm.a1, &sys.c)]);
     let mut factor = SpdFactor::with_columns(sys, &a_vals, 1 + na).map_err(|e| {
         VbiError::Numerical(format!(
-            "the effective bridge matrix K + a0 M + a1 C is not positive definite ({e})"
+            "the effective bridge matrix K + a0 M + a1 C is not positive definite {}",
+            e.explain(mesh, sys)
         ))
     })?;
     // vehicle: A_v = K_v + a0 M_v + a1 C_v (tyres grounded), inverted once
@@ -638,15 +658,19 @@ pub fn simulate(
         // at t = 0 the vehicle rests in static equilibrium, so each tyre carries its static load
         forces[a] = ax.static_load;
     }
-    initial_acceleration(mesh, sys, vehicle, x0, &mut ydd)?;
-    record(0, 0.0, x0, &y, &yd, &ydd, &z, &forces, &mut res)?;
+    let dir = params.direction;
+    let (x_end, sgn) = (mesh.end(), dir.sign());
+    initial_acceleration(mesh, sys, vehicle, dir, &mut ydd)?;
+    let xf0 = dir.position(x0, x_end, 0.0, 0.0);
+    record(0, 0.0, xf0, &y, &yd, &ydd, &z, &forces, &mut res)?;
 
     for step in 1..=steps {
         let t = step as f64 * params.dt;
         let u = params.speed * t + 0.5 * params.acceleration * t * t;
-        let v = params.speed + params.acceleration * t;
-        let acc = params.acceleration;
-        let xf = x0 + u;
+        // velocity and acceleration along +x (eqs. 3–4 differentiate along the deck)
+        let v = sgn * (params.speed + params.acceleration * t);
+        let acc = sgn * params.acceleration;
+        let xf = dir.position(x0, x_end, u, 0.0);
         nm.predict(&y[..n], &yd[..n], &ydd[..n], &mut yds[..n], &mut ydds[..n]);
         nm.predict(&z, &zd, &zdd, &mut zds, &mut zdds);
         // bridge right-hand side −(M ÿ* + C ẏ*)
@@ -670,7 +694,7 @@ pub fn simulate(
         }
         active.clear();
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let x = xf - ax.offset;
+            let x = dir.position(x0, x_end, u, ax.offset);
             let cp = ContactPoint::at(mesh, &sys.dofs, x);
             on[a] = cp;
             road_v[a] = road.at(x - x0, deck);
@@ -853,7 +877,7 @@ pub fn simulate(
                 res.contact_loss = Some(ContactLoss {
                     axle: a,
                     t,
-                    x: xf - ax.offset,
+                    x: xf - sgn * ax.offset,
                 });
             }
         }

@@ -10,6 +10,7 @@ pub mod closed_form;
 pub mod contact;
 pub mod convergence;
 pub mod coupled;
+pub mod direction;
 pub mod dopri;
 pub mod eigenfunctions;
 pub mod element;

@@ -60,7 +60,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
     let f: MeshFile = parse_toml(text, file)?;
     let err = |key: &str, msg: String| VbiError::Input {
         file: file.to_string(),
-        line: key_line(text, "", key),
+        line: key_line(text, key),
         key: key.to_string(),
         message: msg,
     };

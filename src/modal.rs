@@ -161,8 +161,13 @@ pub fn simulate_modal(
         DMatrix::zeros(0, 0)
     };
     let omega2: Vec<f64> = (1..=n).map(|i| basis.omega2(i)).collect();
-    let pos = |t: f64| x0 + params.speed * t + 0.5 * params.acceleration * t * t;
-    let vel = |t: f64| params.speed + params.acceleration * t;
+    // front-axle position, velocity and acceleration along +x (signed by the direction)
+    let (dir, sgn) = (params.direction, params.direction.sign());
+    let pos = |t: f64| {
+        let s = params.speed * t + 0.5 * params.acceleration * t * t;
+        dir.position(x0, x0 + len, s, 0.0)
+    };
+    let vel = |t: f64| sgn * (params.speed + params.acceleration * t);
     let conv = params.convective;
     let on_deck = |x: f64| x >= x0 && x <= x0 + len;
 
@@ -177,7 +182,7 @@ pub fn simulate_modal(
         let (qd, zd) = rest.split_at(n);
         let u = pos(t);
         let v = vel(t);
-        let acc = params.acceleration;
+        let acc = sgn * params.acceleration;
         for i in 0..n {
             // N q̈ + c q̇ + S q: per unit ρ after the division below
             fq[i] = -basis.c * qd[i] - basis.rho * omega2[i] * q[i];
@@ -189,7 +194,7 @@ pub fn simulate_modal(
         }
         let mut rigid = false;
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = u - ax.offset;
+            let xa = u - sgn * ax.offset;
             if !on_deck(xa) {
                 continue;
             }
@@ -240,7 +245,7 @@ pub fn simulate_modal(
             }
             for (a, ax) in vehicle.axles.iter().enumerate() {
                 if let Contact::Rigid { mass } = ax.contact {
-                    if on_deck(u - ax.offset) {
+                    if on_deck(u - sgn * ax.offset) {
                         let ph = &phi[a * n..(a + 1) * n];
                         for i in 0..n {
                             for k in 0..n {
@@ -342,7 +347,7 @@ pub fn simulate_modal(
         let v = vel(t);
         let cv = if conv { v } else { 0.0 };
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = u - ax.offset;
+            let xa = u - sgn * ax.offset;
             let on = on_deck(xa) && t > 0.0;
             let [r, r1, r2] = if on { road.at(xa - x0, len) } else { [0.0; 3] };
             let shapes: Vec<[f64; 4]> = if on {
@@ -366,13 +371,13 @@ pub fn simulate_modal(
                                     - zd[dof])
                     }
                     Contact::Rigid { mass } if on => {
-                        let ca = if conv { params.acceleration } else { 0.0 };
+                        let ca = if conv { sgn * params.acceleration } else { 0.0 };
                         mass * (dot(0, qdd)
                             + 2.0 * cv * dot(1, qd)
                             + cv * cv * dot(2, q)
                             + ca * dot(1, q)
                             + v * v * r2
-                            + params.acceleration * r1)
+                            + sgn * params.acceleration * r1)
                     }
                     Contact::Rigid { .. } => 0.0,
                 };

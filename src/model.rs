@@ -71,10 +71,20 @@ impl BridgeModel {
                 )
             }
         };
-        Ok(BridgeModel {
-            mesh,
-            rayleigh: b.rayleigh.as_ref().map(Rayleigh::from_spec),
-        })
+        let rayleigh = b.rayleigh.as_ref().map(Rayleigh::from_spec);
+        if let Some(Rayleigh::Ratio { modes: [i, j], .. }) = rayleigh {
+            let dofs = crate::assembly::DofMap::new(&mesh).count;
+            if i.max(j) > dofs {
+                return Err(case.error(
+                    "bridge.rayleigh.modes",
+                    format!(
+                        "= [{i}, {j}]: mode {} requested but the mesh has only {dofs} free DOFs",
+                        i.max(j)
+                    ),
+                ));
+            }
+        }
+        Ok(BridgeModel { mesh, rayleigh })
     }
 }
 
@@ -96,16 +106,15 @@ impl BridgeModel {
                 };
                 let m = crate::modes::solve(&sys, &self.mesh, &params)?;
                 if m.omega2.len() < i.max(j) {
-                    return Err(crate::error::VbiError::Input {
-                        file: String::new(),
-                        line: None,
-                        key: "bridge.rayleigh.modes".into(),
-                        message: format!(
+                    return Err(crate::error::VbiError::input(
+                        "",
+                        "bridge.rayleigh.modes",
+                        format!(
                             "mode {} requested but the mesh has only {} DOFs",
                             i.max(j),
                             m.omega2.len()
                         ),
-                    });
+                    ));
                 }
                 let (alpha, beta) = Rayleigh::fit(ratio, m.omega(i - 1), m.omega(j - 1));
                 sys.add_rayleigh(alpha, beta);
@@ -188,24 +197,21 @@ impl Scenario {
     /// Build from a validated case; `speed_kmh` overrides `run.speed_kmh`.
     pub fn from_case(case: &Case, speed_kmh: Option<f64>) -> Result<Scenario> {
         use crate::error::VbiError;
-        let file = case.source.name();
         let bridge = BridgeModel::from_case(case)?;
         let vehicle = case.vehicle_model.clone().ok_or_else(|| {
-            VbiError::input(&file, "vehicle", "missing: a crossing needs a [vehicle] table, e.g. model = \"half-car\" with preset = \"seed-half-car\"")
+            case.error( "vehicle", "missing: a crossing needs a [vehicle] table, e.g. model = \"half-car\" with preset = \"seed-half-car\"")
         })?;
         let run = case.run.clone().unwrap_or_default();
         let speed = speed_kmh.or(run.speed_kmh).unwrap_or(72.0);
         if !(speed.is_finite() && speed > 0.0) {
-            return Err(VbiError::input(
-                &file,
+            return Err(case.error(
                 "run.speed_kmh",
                 format!("= {speed}: expected a speed > 0 km/h"),
             ));
         }
         let mesh = &bridge.mesh;
         if let Some(mode) = mesh.rigid_body_mode() {
-            return Err(VbiError::input(
-                &file,
+            return Err(case.error(
                 "bridge.supports",
                 format!("leave a rigid-body mode free: {mode}"),
             ));
@@ -213,9 +219,7 @@ impl Scenario {
         let built = vehicle.build(run.gravity.unwrap_or(9.81));
         if matches!(vehicle, crate::vehicle::Vehicle::HalfCar(_)) && built.length() >= mesh.length()
         {
-            return Err(VbiError::input(
-                &file,
-                "vehicle.b1",
+            return Err(case.error("vehicle.b1",
                 format!(
                     "the half-car's wheelbase b1 + b2 = {} m is not shorter than the bridge ({} m): the seed's contact stages (eq. 21) assume both axles fit on the deck",
                     built.length(),
@@ -233,9 +237,8 @@ impl Scenario {
                         .as_deref()
                         .and_then(|c| c.chars().next())
                         .unwrap_or('A');
-                    crate::road::Road::iso8608(class, r.seed.unwrap_or(1), deck).ok_or_else(
-                        || VbiError::input(&file, "road.class", "expected \"A\" to \"H\""),
-                    )?
+                    crate::road::Road::iso8608(class, r.seed.unwrap_or(1), deck)
+                        .ok_or_else(|| case.error("road.class", "expected \"A\" to \"H\""))?
                 }
                 "file" => crate::road::Road::from_csv(
                     &case.source.resolve(r.path.as_deref().unwrap_or("")),
@@ -247,8 +250,7 @@ impl Scenario {
         let probes = run.probes.clone().unwrap_or_else(|| mesh.span_midpoints());
         for &x in &probes {
             if mesh.locate(x).is_none() {
-                return Err(VbiError::input(
-                    &file,
+                return Err(case.error(
                     "run.probes",
                     format!(
                         "probe at {x} m is off the bridge ({} m to {} m)",
@@ -272,20 +274,16 @@ impl Scenario {
             snapshot_every: 0,
             histories: true,
             envelope_spacing: None,
+            direction: run.direction.unwrap_or_default(),
         };
         params.validate().map_err(|e| match e {
-            VbiError::Input { key, message, .. } => VbiError::input(&file, &key, message),
+            VbiError::Input { key, message, .. } => case.error(&key, message),
             other => other,
         })?;
         // a decelerating vehicle must still leave the bridge
         crate::coupled::exit_time(&params, mesh.length() + built.length()).map_err(
             |e| match e {
-                VbiError::Input { key, message, .. } => VbiError::Input {
-                    file: file.clone(),
-                    line: None,
-                    key,
-                    message,
-                },
+                VbiError::Input { key, message, .. } => case.error(&key, message),
                 other => other,
             },
         )?;

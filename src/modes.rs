@@ -78,7 +78,8 @@ pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Mod
     let a = sys.combine(&[(1.0, &sys.k), (sigma, &sys.m)]);
     let mut factor = SpdFactor::new(sys, &a).map_err(|e| {
         VbiError::Numerical(format!(
-            "modal analysis: K + σM is not positive definite ({e})"
+            "modal analysis: K + σM is not positive definite {}",
+            e.explain(mesh, sys)
         ))
     })?;
 

@@ -159,6 +159,7 @@ pub fn run_files(
         .map(|c| serde_json::json!({"axle": c.axle + 1, "t_s": c.t, "x_m": c.x}));
     let summary = serde_json::json!({
         "speed_kmh": speed_kmh,
+        "direction": res.direction.name(),
         "dt_s": res.dt,
         "steps": res.times.len() - 1,
         "t_exit_s": res.t_exit,

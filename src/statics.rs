@@ -44,7 +44,8 @@ pub fn solve(mesh: &Mesh, sys: &BridgeSystem, f: &[f64]) -> Result<Vec<f64>> {
     }
     let mut fac = SpdFactor::new(sys, &sys.k).map_err(|e| {
         VbiError::Numerical(format!(
-            "static solve: K is singular or indefinite ({e}); do the supports restrain rigid-body motion?"
+            "static solve: K is singular or indefinite {}",
+            e.explain(mesh, sys)
         ))
     })?;
     let mut x = f.to_vec();
@@ -117,18 +118,22 @@ pub fn crossing_maxima(
             "static solve: the supports leave a rigid-body mode free: {m}"
         )));
     }
-    let mut fac = SpdFactor::new(sys, &sys.k)
-        .map_err(|e| VbiError::Numerical(format!("static solve: {e}")))?;
+    let mut fac = SpdFactor::new(sys, &sys.k).map_err(|e| {
+        VbiError::Numerical(format!(
+            "static solve: K is singular or indefinite {}",
+            e.explain(mesh, sys)
+        ))
+    })?;
     let t_exit = crate::coupled::exit_time(params, mesh.length() + vehicle.length())?;
     let steps = (t_exit / params.dt).ceil() as usize;
     let mut f = vec![0.0; sys.size()];
     let (mut ym, mut mm) = (0.0f64, 0.0f64);
     for k in 0..=steps {
         let t = k as f64 * params.dt;
-        let xf = mesh.start() + params.speed * t + 0.5 * params.acceleration * t * t;
         f.iter_mut().for_each(|v| *v = 0.0);
         for ax in &vehicle.axles {
-            add_point_load(mesh, sys, xf - ax.offset, -ax.static_load, &mut f);
+            let x = params.axle_x(mesh, t, ax.offset);
+            add_point_load(mesh, sys, x, -ax.static_load, &mut f);
         }
         fac.solve_in_place(&mut f, 1);
         let (w, m) = nodal_fields(mesh, sys, &f);

@@ -139,7 +139,12 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
         crate::coupled::exit_time(p, b.length + mf.offsets.iter().cloned().fold(0.0, f64::max))?;
     let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
     let times: Vec<f64> = (0..=steps).map(|k| k as f64 * p.dt).collect();
-    let x = p.probes[0] - mesh.start();
+    // Frýba's series runs left to right; the hinged uniform beam is symmetric, so a crossing
+    // from the right is the same series at the mirrored probe
+    let x = match p.direction {
+        crate::direction::Direction::LeftToRight => p.probes[0] - mesh.start(),
+        crate::direction::Direction::RightToLeft => mesh.end() - p.probes[0],
+    };
     let defl = |x: f64, t: f64| {
         analytic::moving_forces_deflection(&beam, &mf.loads, &mf.offsets, p.speed, modes, x, t)
     };
@@ -172,7 +177,12 @@ fn quasi_static(sc: &Scenario) -> Result<Solved> {
     if let Some(m) = mesh.rigid_body_mode() {
         return Err(VbiError::Numerical(format!("static reference: {m}")));
     }
-    let mut fac = crate::factor::SpdFactor::new(&sys, &sys.k).map_err(VbiError::Numerical)?;
+    let mut fac = crate::factor::SpdFactor::new(&sys, &sys.k).map_err(|e| {
+        VbiError::Numerical(format!(
+            "static reference: K is singular or indefinite {}",
+            e.explain(mesh, &sys)
+        ))
+    })?;
     let p = &sc.params;
     let t_exit = crate::coupled::exit_time(p, mesh.length() + veh.length())?;
     let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
@@ -188,10 +198,10 @@ fn quasi_static(sc: &Scenario) -> Result<Solved> {
     let mut f = vec![0.0; sys.size()];
     for k in 0..=steps {
         let t = k as f64 * p.dt;
-        let xf = mesh.start() + p.speed * t + 0.5 * p.acceleration * t * t;
         f.iter_mut().for_each(|v| *v = 0.0);
         for ax in &veh.axles {
-            crate::statics::add_point_load(mesh, &sys, xf - ax.offset, -ax.static_load, &mut f);
+            let x = p.axle_x(mesh, t, ax.offset);
+            crate::statics::add_point_load(mesh, &sys, x, -ax.static_load, &mut f);
         }
         fac.solve_in_place(&mut f, 1);
         out.times.push(t);

@@ -77,35 +77,75 @@ fn a_mesh_without_closed_form_leaves_the_column_empty() {
 #[test]
 fn bad_case_files_give_a_one_line_error_naming_the_key_and_exit_2() {
     let d = scratch("bad");
+    // (file name, text, the key as printed, the line it is on)
+    let dotted = GOOD
+        .replace("[bridge]\n", "")
+        .replace("\nE = 207e9", "\nbridge.E = -207e9")
+        .replace("spans", "bridge.spans")
+        .replace("supports", "bridge.supports")
+        .replace("\nI", "\nbridge.I")
+        .replace("mass_per", "bridge.mass_per")
+        .replace("elements_per", "bridge.elements_per");
     let cases = [
-        ("missing", GOOD.replace("E = 207e9\n", ""), "bridge.E"),
+        // a missing key points at its table's header
+        ("missing", GOOD.replace("E = 207e9\n", ""), "`bridge.E`", 1),
         (
             "unknown",
             GOOD.replace("I = 0.174", "I = 0.174\nmass = 3.0"),
-            "mass",
+            "`bridge.mass`",
+            6,
         ),
         (
             "negative",
             GOOD.replace("E = 207e9", "E = -207e9"),
-            "bridge.E",
+            "`bridge.E`",
+            4,
+        ),
+        (
+            "type",
+            GOOD.replace("E = 207e9", "E = \"stiff\""),
+            "`bridge.E`",
+            4,
         ),
         (
             "count",
             GOOD.replace("\"pinned\", \"pinned\"", "\"pinned\""),
-            "bridge.supports",
+            "`bridge.supports`",
+            3,
         ),
         (
             "zero",
             GOOD.replace("elements_per_span = 20", "elements_per_span = 0"),
-            "bridge.elements_per_span",
+            "`bridge.elements_per_span`",
+            7,
         ),
         (
             "word",
             GOOD.replace("\"pinned\", \"pinned\"", "\"pinned\", \"roller\""),
-            "roller",
+            "`bridge.supports[1]`",
+            3,
         ),
+        (
+            "spring",
+            GOOD.replace(
+                "\"pinned\", \"pinned\"",
+                "\"pinned\",\n  { vertical = -1e9 }",
+            ),
+            "`bridge.supports[1]`",
+            4,
+        ),
+        (
+            "spring-type",
+            GOOD.replace(
+                "\"pinned\", \"pinned\"",
+                "\"pinned\", { vertical = \"hard\" }",
+            ),
+            "`bridge.supports[1].vertical`",
+            3,
+        ),
+        ("dotted", dotted, "`bridge.E`", 3),
     ];
-    for (name, text, key) in cases {
+    for (name, text, key, line) in cases {
         let path = d.join(format!("{name}.toml"));
         std::fs::write(&path, text).unwrap();
         let out = d.join(format!("{name}.csv"));
@@ -119,7 +159,7 @@ fn bad_case_files_give_a_one_line_error_naming_the_key_and_exit_2() {
         assert!(stdout.is_empty(), "{name}: {stdout}");
         assert_eq!(stderr.trim().lines().count(), 1, "{name}: {stderr}");
         assert!(
-            stderr.contains(key) && stderr.contains(&format!("{name}.toml")),
+            stderr.contains(key) && stderr.contains(&format!("{name}.toml:{line}: ")),
             "{name}: {stderr}"
         );
         assert!(!out.exists(), "{name}: output written despite the error");
@@ -216,6 +256,11 @@ fn bad_runs_exit_2_and_write_nothing() {
                 "preset = \"seed-half-car\"\nms2 = 3.0",
             ),
             "ms2",
+        ),
+        (
+            "direction",
+            seed.replace("dt = 0.001\n", "dt = 0.001\ndirection = \"backwards\"\n"),
+            "`run.direction`: unknown variant `backwards`, expected `left-to-right` or `right-to-left`",
         ),
     ];
     for (name, text, key) in cases {
@@ -345,5 +390,37 @@ fn a_misspelt_key_gets_a_suggestion() {
         stderr.contains("did you mean `elements_per_span`?") && stderr.contains("typo.toml:7"),
         "{stderr}"
     );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `run.direction = "right-to-left"` on the (symmetric) seed bridge: the summary says so, and
+/// the peak midspan deflection is the left-to-right one, with the c.g. at the mirrored place.
+#[test]
+fn a_right_to_left_crossing_of_the_seed_bridge_mirrors_the_left_to_right_one() {
+    let d = scratch("rtl");
+    let seed = include_str!("../src/seed_case.toml");
+    let case = d.join("rtl.toml");
+    std::fs::write(
+        &case,
+        seed.replace("[run]\n", "[run]\ndirection = \"right-to-left\"\n"),
+    )
+    .unwrap();
+    let summary = |args: &[&str], out: &PathBuf| {
+        let mut a = args.to_vec();
+        a.extend(["--out", out.to_str().unwrap()]);
+        let (code, _, stderr) = vbi(&a);
+        assert_eq!(code, 0, "{stderr}");
+        let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let ltr = summary(&["simulate"], &d.join("ltr"));
+    let rtl = summary(&["simulate", case.to_str().unwrap()], &d.join("rtl"));
+    assert_eq!(ltr["direction"], "left-to-right");
+    assert_eq!(rtl["direction"], "right-to-left");
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    let y = f(&ltr, "y_maxmax_m");
+    assert!((f(&rtl, "y_maxmax_m") - y).abs() < 1e-9 * y);
+    assert!((f(&rtl, "x_maxmax_m") + f(&ltr, "x_maxmax_m") - 100.0).abs() < 1e-9);
+    assert!((f(&rtl, "x_max_cg_m") + f(&ltr, "x_max_cg_m") - 100.0).abs() < 1e-6);
     std::fs::remove_dir_all(&d).unwrap();
 }

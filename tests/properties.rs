@@ -2,12 +2,93 @@
 
 use proptest::prelude::*;
 use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, RunParams};
+use vbi::coupled::{simulate, Direction, RunParams, RunResult};
+use vbi::dopri::DopriParams;
 use vbi::factor::SpdFactor;
 use vbi::mesh::{Mesh, Section};
+use vbi::modal::{simulate_modal, ModalBasis};
 use vbi::road::Road;
 use vbi::support::Support;
-use vbi::vehicle::{MovingForce, Vehicle};
+use vbi::vehicle::{HalfCar, MovingForce, Vehicle};
+
+/// A mirror-symmetric bridge: a random half (element lengths and sections) and its mirror
+/// image, with the same support at both ends and, for an even number of half-spans, a pier at
+/// the centre.
+fn symmetric_mesh_strategy() -> impl Strategy<Value = Mesh> {
+    (3usize..8)
+        .prop_flat_map(|n| {
+            (
+                prop::collection::vec(1.0f64..4.0, n),
+                prop::collection::vec((1e8f64..1e10, 1e3f64..1e4, 0.0f64..500.0), n),
+                prop::sample::select(vec![
+                    Support::Pinned,
+                    Support::Fixed,
+                    Support::Elastic {
+                        vertical: 1e8,
+                        rotational: 1e7,
+                    },
+                ]),
+                any::<bool>(),
+            )
+        })
+        .prop_map(|(half, secs, end, pier)| {
+            let lengths: Vec<f64> = half.iter().chain(half.iter().rev()).copied().collect();
+            let secs: Vec<_> = secs.iter().chain(secs.iter().rev()).copied().collect();
+            let total: f64 = lengths.iter().sum();
+            // nodes placed from both ends so that x_i + x_(n−i) = L exactly
+            let m = lengths.len();
+            let mut nodes = vec![0.0; m + 1];
+            for i in 1..=m / 2 {
+                nodes[i] = nodes[i - 1] + lengths[i - 1];
+                nodes[m - i] = total - nodes[i];
+            }
+            nodes[m] = total;
+            let mut supports = vec![(0, end), (m, end)];
+            if pier {
+                supports.insert(1, (m / 2, Support::Pinned));
+            }
+            Mesh {
+                nodes,
+                sections: secs
+                    .into_iter()
+                    .map(|(ei, mass, damping)| Section { ei, mass, damping })
+                    .collect(),
+                supports,
+            }
+        })
+}
+
+/// Largest difference between a left-to-right result and a right-to-left one at mirrored
+/// probes, relative to the left-to-right peak of each compared series.
+fn mirror_mismatch(a: &RunResult, b: &RunResult) -> f64 {
+    let mut worst = 0.0f64;
+    let mut compare = |x: &[f64], y: &[f64]| {
+        let peak = x.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+        assert_eq!(x.len(), y.len());
+        for (p, q) in x.iter().zip(y) {
+            worst = worst.max((p - q).abs() / peak);
+        }
+    };
+    for k in 0..a.probes.len() {
+        compare(&a.probe_deflection[k], &b.probe_deflection[k]);
+        compare(&a.probe_moment[k], &b.probe_moment[k]);
+    }
+    for k in 0..a.vehicle.len() {
+        compare(&a.vehicle[k], &b.vehicle[k]);
+    }
+    for k in 0..a.contact_force.len() {
+        compare(&a.contact_force[k], &b.contact_force[k]);
+    }
+    compare(
+        &a.max_abs_deflection,
+        &b.max_abs_deflection
+            .iter()
+            .rev()
+            .copied()
+            .collect::<Vec<_>>(),
+    );
+    worst
+}
 
 /// A random mesh: element lengths, sections, and supports at both ends.
 fn mesh_strategy() -> impl Strategy<Value = Mesh> {
@@ -100,5 +181,58 @@ proptest! {
             // average acceleration dissipates exactly ẏᵀCẏ-weighted energy each step; allow round-off
             prop_assert!(w[1] <= w[0] * (1.0 + 1e-12), "energy rose from {} to {}", w[0], w[1]);
         }
+    }
+
+    /// A symmetric bridge crossed from the right gives the mirror image of the crossing from
+    /// the left, at the mirrored probe (FE: half-car or a force train, with acceleration).
+    #[test]
+    fn right_to_left_is_the_mirror_of_left_to_right(
+        mesh in symmetric_mesh_strategy(),
+        speed in 8.0f64..30.0,
+        acceleration in -0.5f64..1.0,
+        half_car in any::<bool>(),
+        probe in 0.05f64..0.95,
+    ) {
+        let sys = BridgeSystem::assemble(&mesh);
+        let (x0, x1) = (mesh.start(), mesh.end());
+        let vehicle = if half_car && x1 - x0 > 4.5 {
+            let mut h = HalfCar::seed();
+            (h.b1, h.b2) = (1.5, 2.5);
+            Vehicle::HalfCar(h)
+        } else {
+            Vehicle::MovingForce(MovingForce { loads: vec![3e4, 5e4], offsets: vec![0.0, 3.1] })
+        }
+        .build(9.81);
+        let xp = x0 + probe * (x1 - x0);
+        let p = RunParams { speed, acceleration, dt: 2e-3, after_exit: 0.3, probes: vec![xp], ..Default::default() };
+        let ltr = simulate(&mesh, &sys, &vehicle, &Road::Smooth, &p).unwrap();
+        let rtl = simulate(&mesh, &sys, &vehicle, &Road::Smooth, &RunParams {
+            direction: Direction::RightToLeft,
+            probes: vec![x0 + x1 - xp],
+            ..p.clone()
+        })
+        .unwrap();
+        let worst = mirror_mismatch(&ltr, &rtl);
+        prop_assert!(worst < 1e-9, "mirror mismatch {worst:e}");
+        // the front axle's deck coordinate is mirrored too
+        prop_assert!((ltr.x_front[7] + rtl.x_front[7] - (x0 + x1)).abs() < 1e-9);
+    }
+
+    /// The same mirror property for the modal (Galerkin) path on a hinged uniform beam.
+    #[test]
+    fn modal_right_to_left_is_the_mirror_of_left_to_right(speed in 10.0f64..35.0, probe in 0.1f64..0.9) {
+        let mesh = Mesh::uniform(&[40.0], &[Support::Pinned, Support::Pinned], Section { ei: 3e9, mass: 6e3, damping: 200.0 }, 8);
+        let basis = ModalBasis::for_mesh(&mesh, 6).unwrap();
+        let vehicle = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+        let p = RunParams { speed, dt: 2e-3, probes: vec![40.0 * probe], ..Default::default() };
+        let ltr = simulate_modal(&mesh, &basis, &vehicle, &Road::Smooth, &p, DopriParams::default()).unwrap();
+        let rtl = simulate_modal(&mesh, &basis, &vehicle, &Road::Smooth, &RunParams {
+            direction: Direction::RightToLeft,
+            probes: vec![40.0 * (1.0 - probe)],
+            ..p.clone()
+        }, DopriParams::default())
+        .unwrap();
+        let worst = mirror_mismatch(&ltr, &rtl);
+        prop_assert!(worst < 1e-7, "mirror mismatch {worst:e}");
     }
 }

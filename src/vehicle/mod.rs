@@ -156,7 +156,7 @@ impl Vehicle {
     /// Parse the `[vehicle]` table: `model`, an optional `preset`, and the model's own keys,
     /// which override the preset.
     pub fn from_table(table: &toml::Table, file: &str, text: &str) -> Result<Vehicle> {
-        let line = |key: &str| crate::case::key_line(text, "vehicle", key);
+        let line = |key: &str| crate::case::key_line(text, &format!("vehicle.{key}"));
         let err = |key: &str, message: String| VbiError::Input {
             file: file.to_string(),
             line: line(key),
