@@ -646,9 +646,25 @@ pub fn simulate(
         let snapshot = params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every);
         res.record_fields(t, &field_w, &field_m, snapshot)
             .map_err(|i| {
+                // name the first DOF that is no longer finite, bridge first, then the vehicle
+                let what = match y[..n].iter().position(|v| !v.is_finite()) {
+                    Some(d) => crate::factor::describe_dof(mesh, sys, d),
+                    None => z
+                        .iter()
+                        .position(|v| !v.is_finite())
+                        .map(|k| format!("the vehicle's {}", res.vehicle_names[k])),
+                }
+                .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i]));
+                let hint = if nm.unconditionally_stable() {
+                    "; check the inputs for extreme values".to_string()
+                } else {
+                    format!(
+                        "; Newmark beta = {}, gamma = {} are only conditionally stable: use beta = 0.25, gamma = 0.5 or a smaller dt",
+                        nm.beta, nm.gamma
+                    )
+                };
                 VbiError::Numerical(format!(
-                    "the state became non-finite at step {step} (t = {t:.6} s), at x = {} m",
-                    res.nodes[i]
+                    "the state became non-finite at step {step} (t = {t:.6} s), first at {what}{hint}"
                 ))
             })?;
         Ok(())

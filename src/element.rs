@@ -70,6 +70,24 @@ pub fn consistent(mu: f64, h: f64) -> [[f64; 4]; 4] {
     ]
 }
 
+/// Highest natural frequency (rad/s) of one free element, √λ_max(M_e⁻¹K_e). It bounds the
+/// highest frequency of any assembled mesh from above (Irons & Treharne 1971), which is what
+/// limits a conditionally stable time step. λ_max = C EI/(μ h⁴) with C from the unit element.
+pub fn highest_omega(ei: f64, mu: f64, h: f64) -> f64 {
+    use nalgebra::Matrix4;
+    let k = Matrix4::from_fn(|i, j| stiffness(1.0, 1.0)[i][j]);
+    let m = Matrix4::from_fn(|i, j| consistent(1.0, 1.0)[i][j]);
+    let c = match m.cholesky() {
+        Some(ch) => {
+            let li = ch.l().try_inverse().unwrap_or_else(Matrix4::zeros);
+            let a = li * k * li.transpose();
+            a.symmetric_eigen().eigenvalues.max()
+        }
+        None => f64::INFINITY,
+    };
+    (c * ei / (mu * h.powi(4))).sqrt()
+}
+
 /// Consistent nodal loads of a uniform load q (per length) on the element: ∫ q N dx.
 pub fn uniform_load(q: f64, h: f64) -> [f64; 4] {
     [
@@ -99,6 +117,45 @@ pub fn bending_form(ei: f64, h: f64, u: &[f64; 4]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The element bound lies above the highest frequency of an assembled mesh and within a
+    /// factor 2 of it (0.55 for a uniform pinned mesh), so a dt from it is safe, not wasteful.
+    #[test]
+    fn element_frequency_bounds_the_mesh_spectrum() {
+        use nalgebra::DMatrix;
+        let (ei, mu, n, h) = (2e9, 3e3, 6, 1.5);
+        let dofs = 2 * (n + 1);
+        let (mut k, mut m) = (
+            DMatrix::<f64>::zeros(dofs, dofs),
+            DMatrix::<f64>::zeros(dofs, dofs),
+        );
+        for e in 0..n {
+            let (ke, me) = (stiffness(ei, h), consistent(mu, h));
+            for i in 0..4 {
+                for j in 0..4 {
+                    k[(2 * e + i, 2 * e + j)] += ke[i][j];
+                    m[(2 * e + i, 2 * e + j)] += me[i][j];
+                }
+            }
+        }
+        // pinned ends: drop the end deflections
+        let keep: Vec<usize> = (0..dofs).filter(|&d| d != 0 && d != 2 * n).collect();
+        let k = k.select_rows(&keep).select_columns(&keep);
+        let m = m.select_rows(&keep).select_columns(&keep);
+        let li = m.cholesky().unwrap().l().try_inverse().unwrap();
+        let top = (&li * k * li.transpose())
+            .symmetric_eigen()
+            .eigenvalues
+            .max()
+            .sqrt();
+        let bound = highest_omega(ei, mu, h);
+        assert!(
+            top <= bound && top > 0.5 * bound,
+            "mesh {top}, element bound {bound}"
+        );
+        // and it scales as h⁻²
+        assert!((highest_omega(ei, mu, 2.0 * h) * 4.0 / bound - 1.0).abs() < 1e-12);
+    }
 
     /// Gauss–Legendre 4-point rule on [0, 1]: exact for the degree-6 integrands here.
     fn gauss4(f: impl Fn(f64) -> f64) -> f64 {

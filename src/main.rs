@@ -428,6 +428,36 @@ fn cmd_sweep(
         "critical speed for moment:     {:.1} km/h  M_maxmax = {:.6e} N m at x = {} m, t = {:.4} s, c.g. at {:.3} m",
         m.speed_kmh, m.at.moment.value, m.at.moment.x, m.at.moment.t, m.at.moment.x_cg
     );
+    // speeds where a tyre would lift off, as ranges of neighbouring grid speeds
+    let mut ranges: Vec<(f64, f64)> = Vec::new();
+    let mut count = 0;
+    for (k, p) in res.points.iter().enumerate() {
+        if p.contact_loss.is_none() {
+            continue;
+        }
+        count += 1;
+        match ranges.last_mut() {
+            Some(r) if k > 0 && res.points[k - 1].speed_kmh == r.1 => r.1 = p.speed_kmh,
+            _ => ranges.push((p.speed_kmh, p.speed_kmh)),
+        }
+    }
+    if count > 0 {
+        let list: Vec<String> = ranges
+            .iter()
+            .map(|&(a, b)| {
+                if a == b {
+                    format!("{a}")
+                } else {
+                    format!("{a}-{b}")
+                }
+            })
+            .collect();
+        eprintln!(
+            "warning: a tyre would leave the road (tensile contact force) at {count} of {} speeds ({} km/h); the model keeps it in contact, so those maxima are suspect (tyre_lift_off_t_s in sweep.csv)",
+            res.points.len(),
+            list.join(", ")
+        );
+    }
     println!("wrote {} ({} figures)", out.display(), figures.len());
     Ok(())
 }

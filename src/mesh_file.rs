@@ -73,7 +73,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
     for (k, w) in f.nodes.windows(2).enumerate() {
         if !(w[0].is_finite() && w[1].is_finite() && w[1] > w[0]) {
             return Err(err(
-                "nodes",
+                &format!("nodes[{}]", k + 1),
                 format!(
                     "nodes {k} and {} at {} m and {} m: positions must be finite and strictly increasing (no zero-length or overlapping elements)",
                     k + 1,

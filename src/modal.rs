@@ -392,8 +392,18 @@ pub fn simulate_modal(
         }
         let snapshot = params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every);
         res.record_fields(t, &field_w, &field_m, snapshot)
-            .map_err(|_| {
-                VbiError::Numerical(format!("modal state became non-finite at t = {t:.6} s"))
+            .map_err(|i| {
+                let what = match q.iter().position(|v| !v.is_finite()) {
+                    Some(k) => format!("the amplitude of mode {}", k + 1),
+                    None => z
+                        .iter()
+                        .position(|v| !v.is_finite())
+                        .map(|k| format!("the vehicle's {}", res.vehicle_names[k]))
+                        .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i])),
+                };
+                VbiError::Numerical(format!(
+                    "modal state became non-finite at step {step} (t = {t:.6} s), first at {what}"
+                ))
             })?;
     }
     Ok(res)

@@ -145,6 +145,19 @@ mod tests {
     }
 }
 
+/// An upper bound (rad/s) on the highest natural frequency of the bridge mesh (its stiffest
+/// element, `element::highest_omega`) and of the vehicle on rigid ground.
+pub fn highest_omega(mesh: &Mesh, vehicle: &crate::vehicle::VehicleSystem) -> f64 {
+    let bridge = (0..mesh.element_count())
+        .map(|e| {
+            let s = mesh.sections[e];
+            crate::element::highest_omega(s.ei, s.mass, mesh.element_length(e))
+        })
+        .fold(0.0, f64::max);
+    let car = fastest_mode(vehicle).map_or(0.0, |(f, _)| 2.0 * std::f64::consts::PI * f);
+    bridge.max(car)
+}
+
 /// The vehicle's highest natural frequency (Hz) and its period (s), tyres on rigid ground.
 pub fn fastest_mode(v: &crate::vehicle::VehicleSystem) -> Option<(f64, f64)> {
     if v.dofs() == 0 {
@@ -290,8 +303,23 @@ impl Scenario {
         let mut warnings = Vec::new();
         let nm = crate::newmark::Newmark::new(params.beta, params.gamma, params.dt)?;
         if !nm.unconditionally_stable() {
+            let limit = match nm.critical_omega_dt() {
+                Some(0.0) => {
+                    " and with gamma < 0.5 amplifies every mode: the run will grow without bound"
+                        .to_string()
+                }
+                Some(omega_dt) => {
+                    let w = highest_omega(mesh, &built);
+                    let dt_max = omega_dt / w;
+                    format!(
+                        ": it needs omega dt < {omega_dt:.3}; the stiffest element's mode (omega <= {w:.4e} rad/s) needs dt < {dt_max:.3e} s{}",
+                        if params.dt >= dt_max { format!(", and run.dt = {} s is above that, so the run may blow up", params.dt) } else { String::new() }
+                    )
+                }
+                None => String::new(),
+            };
             warnings.push(format!(
-                "Newmark beta = {}, gamma = {} is only conditionally stable (unconditional needs gamma >= 0.5 and beta >= (gamma + 0.5)^2/4)",
+                "Newmark beta = {}, gamma = {} is only conditionally stable (unconditional needs gamma >= 0.5 and beta >= (gamma + 0.5)^2/4){limit}",
                 params.beta, params.gamma
             ));
         }

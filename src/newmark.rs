@@ -50,6 +50,21 @@ impl Newmark {
         self.gamma >= 0.5 && self.beta >= 0.25 * (self.gamma + 0.5).powi(2) - 1e-15
     }
 
+    /// For parameters outside the unconditionally stable range: the bound Ω on ω·dt below which
+    /// an undamped mode stays bounded, Ω = 1/√(γ/2 − β) for γ ≥ ½ (Hughes 1987, §9.1.3); 0 for
+    /// γ < ½, which amplifies every mode. `None` when no bound applies.
+    pub fn critical_omega_dt(&self) -> Option<f64> {
+        if self.unconditionally_stable() {
+            None
+        } else if self.gamma < 0.5 {
+            Some(0.0)
+        } else if self.beta < 0.5 * self.gamma {
+            Some(1.0 / (0.5 * self.gamma - self.beta).sqrt())
+        } else {
+            None
+        }
+    }
+
     /// Predictors (ẏ*, ÿ*) from the state at step n, written into `vs`, `as_`.
     #[inline]
     pub fn predict(&self, y: &[f64], v: &[f64], a: &[f64], vs: &mut [f64], as_: &mut [f64]) {
@@ -73,6 +88,40 @@ impl Newmark {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The linear acceleration method (β = 1/6, γ = ½) is stable for ω dt < √12 (Bathe 1996,
+    /// table 9.3); a single undamped mode just below that stays bounded, just above it grows.
+    #[test]
+    fn conditional_stability_limit_matches_the_textbook_and_a_free_oscillator() {
+        let omega = 10.0;
+        let limit = Newmark::new(1.0 / 6.0, 0.5, 0.01)
+            .unwrap()
+            .critical_omega_dt()
+            .unwrap();
+        assert!((limit - 12f64.sqrt()).abs() < 1e-12);
+        assert_eq!(
+            Newmark::new(0.25, 0.5, 0.01).unwrap().critical_omega_dt(),
+            None
+        );
+        assert_eq!(
+            Newmark::new(0.25, 0.4, 0.01).unwrap().critical_omega_dt(),
+            Some(0.0)
+        );
+        for (ratio, grows) in [(0.98, false), (1.02, true)] {
+            let nm = Newmark::new(1.0 / 6.0, 0.5, ratio * limit / omega).unwrap();
+            // ÿ + ω² y = 0: (a0 + ω²) y₁ = −ÿ*, displacement form as in the crossing
+            let (mut y, mut v, mut a) = ([1.0], [0.0], [-omega * omega]);
+            let (mut vs, mut as_) = ([0.0], [0.0]);
+            let mut peak = 0.0f64;
+            for _ in 0..2000 {
+                nm.predict(&y, &v, &a, &mut vs, &mut as_);
+                y[0] = -as_[0] / (nm.a0 + omega * omega);
+                nm.correct(&y, &vs, &as_, &mut v, &mut a);
+                peak = peak.max(y[0].abs());
+            }
+            assert_eq!(peak > 10.0, grows, "ω dt = {ratio} Ω: peak {peak}");
+        }
+    }
 
     #[test]
     fn predictor_corrector_reproduce_the_newmark_formulas() {

@@ -206,6 +206,7 @@ pub fn sweep_files(
         "x_m_maxmax_m",
         "t_m_maxmax_s",
         "x_m_max_cg_m",
+        "tyre_lift_off_t_s",
     ]
     .map(String::from);
     let csv = csv_bytes(
@@ -222,6 +223,8 @@ pub fn sweep_files(
                 format!("{}", m.x),
                 format!("{:.6}", m.t),
                 format!("{:.6}", m.x_cg),
+                p.contact_loss
+                    .map_or(String::new(), |c| format!("{:.6}", c.t)),
             ]
         }),
     );

@@ -62,6 +62,9 @@ impl SweepParams {
 pub struct SweepPoint {
     pub speed_kmh: f64,
     pub maxima: Maxima,
+    /// the first instant a tyre would pull on the road at this speed (the run keeps it in
+    /// contact, as the seed does, so the result is suspect from there on)
+    pub contact_loss: Option<crate::coupled::ContactLoss>,
 }
 
 /// The refined maximum of one quantity over speed.
@@ -80,11 +83,16 @@ pub struct SweepResult {
 }
 
 /// Maxima of one crossing at `kmh`.
-pub fn evaluate(sc: &Scenario, method: Method, kmh: f64) -> Result<Maxima> {
+pub fn evaluate(sc: &Scenario, method: Method, kmh: f64) -> Result<SweepPoint> {
     let mut s = sc.clone();
     s.params.speed = kmh / 3.6;
     s.params.histories = false;
-    Ok(maxima(&s.run_with(method)?))
+    let r = s.run_with(method)?;
+    Ok(SweepPoint {
+        speed_kmh: kmh,
+        maxima: maxima(&r),
+        contact_loss: r.contact_loss,
+    })
 }
 
 /// Brent's method (golden section with parabolic steps; Brent, *Algorithms for Minimization
@@ -180,12 +188,9 @@ pub fn sweep(
     let points: Vec<SweepPoint> = speeds
         .par_iter()
         .map(|&v| {
-            let m = evaluate(sc, method, v);
+            let p = evaluate(sc, method, v);
             progress();
-            m.map(|maxima| SweepPoint {
-                speed_kmh: v,
-                maxima,
-            })
+            p
         })
         .collect::<Result<_>>()?;
     let refine = |value: fn(&Maxima) -> f64| -> Result<(Critical, usize)> {
@@ -211,7 +216,7 @@ pub fn sweep(
             points[k].maxima,
         );
         let (v, at, runs) = brent_max(
-            |v| evaluate(sc, method, v).map(|m| (value(&m), m)),
+            |v| evaluate(sc, method, v).map(|p| (value(&p.maxima), p.maxima)),
             lo,
             hi,
             start,

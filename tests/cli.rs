@@ -334,7 +334,7 @@ fn sweep_writes_csv_summary_figures_and_plot_redraws_them() {
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("critical speed for deflection"), "{stdout}");
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
-    assert!(csv.starts_with("speed_kmh,y_maxmax_m,x_maxmax_m,t_maxmax_s,x_max_cg_m,m_maxmax_nm,x_m_maxmax_m,t_m_maxmax_s,x_m_max_cg_m\n"));
+    assert!(csv.starts_with("speed_kmh,y_maxmax_m,x_maxmax_m,t_maxmax_s,x_max_cg_m,m_maxmax_nm,x_m_maxmax_m,t_m_maxmax_s,x_m_max_cg_m,tyre_lift_off_t_s\n"));
     assert_eq!(csv.lines().count(), 1 + 5);
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -422,5 +422,198 @@ fn a_right_to_left_crossing_of_the_seed_bridge_mirrors_the_left_to_right_one() {
     assert!((f(&rtl, "y_maxmax_m") - y).abs() < 1e-9 * y);
     assert!((f(&rtl, "x_maxmax_m") + f(&ltr, "x_maxmax_m") - 100.0).abs() < 1e-9);
     assert!((f(&rtl, "x_max_cg_m") + f(&ltr, "x_max_cg_m") - 100.0).abs() < 1e-6);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Newmark parameters outside the stable range: a warning before the run that names the dt
+/// limit, then a stop at the step where the state turns non-finite, naming the DOF; exit 1 and
+/// no output.
+#[test]
+fn an_unstable_integration_is_warned_about_and_stopped_with_the_dof_named() {
+    let d = scratch("unstable");
+    let case = d.join("unstable.toml");
+    let seed = include_str!("../src/seed_case.toml");
+    assert!(seed.contains("beta = 0.25"));
+    std::fs::write(&case, seed.replace("beta = 0.25", "beta = 0.01")).unwrap();
+    let out = d.join("out");
+    let (code, _, stderr) = vbi(&[
+        "simulate",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("only conditionally stable") && stderr.contains("needs dt <"),
+        "{stderr}"
+    );
+    let last = stderr.trim().lines().last().unwrap();
+    assert!(
+        last.contains("non-finite at step") && last.contains("t = ") && last.contains("of node"),
+        "{last}"
+    );
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Files a case points to (road CSV, mesh) and physically meaningless values: exit 2, the
+/// message names the file and the key (and the row, node or mode), nothing is written.
+#[test]
+fn bad_road_tables_meshes_and_values_exit_2_naming_what_is_wrong() {
+    let d = scratch("badfiles");
+    let seed = include_str!("../src/seed_case.toml");
+    let road = |csv: &str, name: &str| {
+        let p = d.join(format!("{name}.csv"));
+        std::fs::write(&p, csv).unwrap();
+        seed.replace(
+            "profile = \"smooth\"",
+            &format!("profile = \"file\"\npath = \"{name}.csv\""),
+        )
+    };
+    let rows = |f: &dyn Fn(usize) -> String| -> String {
+        (0..=100).map(|i| f(i) + "\n").collect::<String>()
+    };
+    let good_rows = rows(&|i| format!("{i},0"));
+    let stepped = std::fs::read_to_string("meshes/stepped-bridge.toml").unwrap();
+    let mesh = |text: String, name: &str| {
+        std::fs::write(d.join(format!("{name}-mesh.toml")), text).unwrap();
+        let bridge_end = seed.find("[vehicle]").unwrap();
+        format!(
+            "[bridge]\nmesh = \"{name}-mesh.toml\"\n{}",
+            &seed[bridge_end..]
+        )
+    };
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        (
+            "unsorted",
+            road(
+                &format!("x_m,r_m\n{}", good_rows.replace("\n6,0\n", "\n4.5,0\n")),
+                "unsorted",
+            ),
+            vec![
+                "unsorted.csv",
+                "`road.path`",
+                "row 8",
+                "strictly increasing",
+            ],
+        ),
+        (
+            "gap",
+            road(&format!("x_m,r_m\n0,0\n0.5,0\n1,0\n{}", "100,0\n"), "gap"),
+            vec!["gap.csv", "`road.path`", "gap from 1 m to 100 m"],
+        ),
+        (
+            "nan",
+            road(
+                &format!("x_m,r_m\n{}", good_rows.replace("\n7,0\n", "\n7,NaN\n")),
+                "nan",
+            ),
+            vec!["nan.csv", "row 9", "non-finite"],
+        ),
+        (
+            "short",
+            road(
+                &format!("x_m,r_m\n{}", rows(&|i| format!("{},0", i as f64 * 0.5))),
+                "short",
+            ),
+            vec!["short.csv", "covers 0 m to 50 m", "0 m to 100 m"],
+        ),
+        (
+            "overlap",
+            mesh(stepped.replace(" 12, 13,", " 12, 11.5,"), "overlap"),
+            vec!["overlap-mesh.toml:6", "`nodes[13]`", "strictly increasing"],
+        ),
+        (
+            "zero",
+            mesh(stepped.replace(" 12, 13,", " 12, 12,"), "zero"),
+            vec!["zero-mesh.toml:6", "`nodes[13]`", "zero-length"],
+        ),
+        (
+            "nan-E",
+            seed.replace("E = 207e9", "E = nan"),
+            vec!["`bridge.E`", "= NaN", "Pa"],
+        ),
+        (
+            "inf-mass",
+            seed.replace("mass_per_length = 20000.0", "mass_per_length = inf"),
+            vec!["`bridge.mass_per_length`", "= inf", "kg/m"],
+        ),
+        (
+            "damping",
+            seed.replace("damping_per_length = 1750.0", "damping_per_length = -1.0"),
+            vec!["`bridge.damping_per_length`", "= -1", ">= 0"],
+        ),
+        (
+            "free",
+            seed.replace("[\"pinned\", \"pinned\"]", "[\"free\", \"free\"]"),
+            vec!["`bridge.supports`", "rigid-body mode"],
+        ),
+        (
+            "rayleigh",
+            seed.replace(
+                "elements_per_span = 100",
+                "elements_per_span = 2\n[bridge.rayleigh]\nratio = 0.02\nmodes = [1, 9]",
+            ),
+            vec!["`bridge.rayleigh.modes`", "only 4 free DOFs"],
+        ),
+    ];
+    for (name, text, needles) in cases {
+        assert_ne!(text, seed, "{name}: the edit did not apply");
+        let case = d.join(format!("{name}.toml"));
+        std::fs::write(&case, &text).unwrap();
+        let out = d.join(format!("out-{name}"));
+        let (code, _, stderr) = vbi(&[
+            "simulate",
+            case.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{name}: {stderr}");
+        for n in needles {
+            assert!(stderr.contains(n), "{name}: `{n}` not in {stderr}");
+        }
+        assert!(!out.exists(), "{name}: output written");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A sweep over a class H road: every speed lifts a tyre; the sweep says so on stderr and in
+/// sweep.csv's tyre_lift_off_t_s column, and still succeeds.
+#[test]
+fn a_sweep_reports_the_speeds_where_a_tyre_lifts_off() {
+    let d = scratch("liftoff");
+    let seed = include_str!("../src/seed_case.toml");
+    let case = d.join("rough.toml");
+    std::fs::write(
+        &case,
+        seed.replace(
+            "profile = \"smooth\"",
+            "profile = \"iso8608\"\nclass = \"H\"\nseed = 3",
+        ),
+    )
+    .unwrap();
+    let out = d.join("out");
+    let (code, _, stderr) = vbi(&[
+        "sweep",
+        case.to_str().unwrap(),
+        "--from",
+        "70",
+        "--to",
+        "72",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr.contains("would leave the road") && stderr.contains("3 of 3 speeds (70-72 km/h)"),
+        "{stderr}"
+    );
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with(",tyre_lift_off_t_s"));
+    for row in csv.lines().skip(1) {
+        let t: f64 = row.rsplit(',').next().unwrap().parse().unwrap();
+        assert!(t > 0.0 && t < 6.0, "{row}");
+    }
     std::fs::remove_dir_all(&d).unwrap();
 }

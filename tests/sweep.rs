@@ -38,6 +38,7 @@ fn four_mode_critical_speeds_against_the_paper() {
     // precision any plot of it can show.
     let at_paper = evaluate(&sc, Method::Modal { modes: 4 }, 91.2)
         .unwrap()
+        .maxima
         .deflection
         .value;
     let best = r.deflection.at.deflection.value;
