@@ -513,9 +513,20 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
                 .span()
                 .and_then(|s| key_at(text, s.start))
                 .unwrap_or_default(),
-            message: with_suggestion(&e.message().trim().replace('\n', " ")),
+            message: plain_types(&with_suggestion(&e.message().trim().replace('\n', " "))),
         }
     })
+}
+
+/// serde's type names in user terms: "expected f64" → "expected a number".
+pub fn plain_types(message: &str) -> String {
+    message
+        .replace("expected f64", "expected a number")
+        .replace("expected usize", "expected a whole number >= 0")
+        .replace("expected u64", "expected a whole number >= 0")
+        .replace("expected a sequence", "expected a list [ ... ]")
+        .replace("invalid type: sequence", "invalid type: a list")
+        .replace("invalid type: map", "invalid type: a table")
 }
 
 /// "unknown field `Ee`, expected one of `E`, `I`" → adds "; did you mean `E`?"

@@ -258,6 +258,14 @@ fn bad_runs_exit_2_and_write_nothing() {
             "ms2",
         ),
         (
+            "vehicle-type",
+            seed.replace(
+                "preset = \"seed-half-car\"",
+                "preset = \"seed-half-car\"\nms = \"heavy\"",
+            ),
+            "`vehicle.ms`: invalid type: string \"heavy\", expected a number",
+        ),
+        (
             "direction",
             seed.replace("dt = 0.001\n", "dt = 0.001\ndirection = \"backwards\"\n"),
             "`run.direction`: unknown variant `backwards`, expected `left-to-right` or `right-to-left`",

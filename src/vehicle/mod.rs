@@ -191,17 +191,11 @@ impl Vehicle {
         let mut keys = table.clone();
         keys.remove("model");
         keys.remove("preset");
-        let value = toml::Value::Table(keys);
-        let de = |e: toml::de::Error| {
-            // serde names the offending key in its message; find its line for the user
-            let msg = crate::case::with_suggestion(&e.message().trim().replace('\n', " "));
-            let key = msg.split('`').nth(1).unwrap_or("").to_string();
-            VbiError::Input {
-                file: file.to_string(),
-                line: line(&key),
-                key: format!("vehicle.{key}"),
-                message: format!("{msg} (model \"{model}\")"),
-            }
+        let de = |(key, msg): (String, String)| VbiError::Input {
+            file: file.to_string(),
+            line: line(&key),
+            key: format!("vehicle.{key}"),
+            message: format!("{msg} (model \"{model}\")"),
         };
         let check_preset = |allowed: &[&str]| -> Result<()> {
             match &preset {
@@ -222,19 +216,19 @@ impl Vehicle {
         let v = match model.as_str() {
             "moving-force" => {
                 check_preset(&[])?;
-                Vehicle::MovingForce(value.try_into().map_err(de)?)
+                Vehicle::MovingForce(spec(&keys).map_err(de)?)
             }
             "moving-mass" => {
                 check_preset(&[])?;
-                Vehicle::MovingMass(value.try_into().map_err(de)?)
+                Vehicle::MovingMass(spec(&keys).map_err(de)?)
             }
             "sprung-mass" => {
                 check_preset(&[])?;
-                Vehicle::SprungMass(value.try_into().map_err(de)?)
+                Vehicle::SprungMass(spec(&keys).map_err(de)?)
             }
             "quarter-car" => {
                 check_preset(&["seed-quarter-car"])?;
-                let spec: quarter_car::QuarterCarSpec = value.try_into().map_err(de)?;
+                let spec: quarter_car::QuarterCarSpec = spec(&keys).map_err(de)?;
                 Vehicle::QuarterCar(spec.resolve(preset.is_some()).map_err(|k| {
                     err(
                         k,
@@ -244,7 +238,7 @@ impl Vehicle {
             }
             "half-car" => {
                 check_preset(&["seed-half-car"])?;
-                let spec: half_car::HalfCarSpec = value.try_into().map_err(de)?;
+                let spec: half_car::HalfCarSpec = spec(&keys).map_err(de)?;
                 Vehicle::HalfCar(spec.resolve(preset.is_some()).map_err(|k| {
                     err(
                         k,
@@ -278,6 +272,32 @@ impl Vehicle {
         })?;
         Ok(v)
     }
+}
+
+/// Deserialize a model's keys. Err((key, message)): serde names unknown and missing keys in
+/// its message, but a wrong type from a `toml::Value` comes without one, so the keys are then
+/// tried one at a time: only the offending one fails other than by a missing field.
+fn spec<T: serde::de::DeserializeOwned>(
+    keys: &toml::Table,
+) -> std::result::Result<T, (String, String)> {
+    toml::Value::Table(keys.clone())
+        .try_into::<T>()
+        .map_err(|e| {
+            let msg = crate::case::with_suggestion(&e.message().trim().replace('\n', " "));
+            let mut key = msg.split('`').nth(1).unwrap_or("").to_string();
+            if key.is_empty() {
+                let culprit = keys.iter().find(|(k, v)| {
+                    let one = toml::Table::from_iter([((*k).clone(), (*v).clone())]);
+                    toml::Value::Table(one)
+                        .try_into::<T>()
+                        .is_err_and(|e| !e.message().contains("missing field"))
+                });
+                if let Some((k, _)) = culprit {
+                    key = k.clone();
+                }
+            }
+            (key, crate::case::plain_types(&msg))
+        })
 }
 
 /// Check a value is finite and > 0 (or ≥ 0 when `zero_ok`); errors name `vehicle.<key>`.
