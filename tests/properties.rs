@@ -169,6 +169,24 @@ proptest! {
         }
     }
 
+    /// Average acceleration conserves ½ẏᵀMẏ + ½yᵀKy exactly for an undamped linear system, on
+    /// any mesh: after the load leaves, the energy stays constant to round-off.
+    #[test]
+    fn undamped_free_vibration_conserves_energy(mesh in mesh_strategy(), load in 1e3f64..1e6, speed in 5.0f64..40.0) {
+        let mut mesh = mesh;
+        mesh.sections.iter_mut().for_each(|s| s.damping = 0.0);
+        let sys = BridgeSystem::assemble(&mesh);
+        let p = RunParams { speed, dt: 1e-3, after_exit: 0.5, probes: vec![mesh.start()], record_energy: true, ..Default::default() };
+        let v = Vehicle::MovingForce(MovingForce { loads: vec![load], offsets: vec![0.0] }).build(9.81);
+        let r = simulate(&mesh, &sys, &v, &Road::Smooth, &p).unwrap();
+        let start = (r.t_exit / r.dt).ceil() as usize + 1;
+        let e0 = r.energy[start];
+        prop_assert!(e0 > 0.0);
+        for e in &r.energy[start..] {
+            prop_assert!((e - e0).abs() <= 1e-9 * e0, "energy {} against {}", e, e0);
+        }
+    }
+
     #[test]
     fn a_damped_bridge_never_gains_energy_in_free_vibration(c in 10.0f64..5e3, load in 1e4f64..1e6) {
         let mesh = Mesh::uniform(&[40.0], &[Support::Pinned, Support::Pinned], Section { ei: 5e9, mass: 8e3, damping: c }, 16);
