@@ -657,6 +657,11 @@ pub fn simulate(
                 .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i]));
                 let hint = if nm.unconditionally_stable() {
                     "; check the inputs for extreme values".to_string()
+                } else if nm.gamma < 0.5 {
+                    format!(
+                        "; Newmark gamma = {} < 0.5 amplifies every mode: use gamma = 0.5, beta = 0.25",
+                        nm.gamma
+                    )
                 } else {
                     format!(
                         "; Newmark beta = {}, gamma = {} are only conditionally stable: use beta = 0.25, gamma = 0.5 or a smaller dt",

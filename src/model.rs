@@ -302,26 +302,29 @@ impl Scenario {
         )?;
         let mut warnings = Vec::new();
         let nm = crate::newmark::Newmark::new(params.beta, params.gamma, params.dt)?;
-        if !nm.unconditionally_stable() {
-            let limit = match nm.critical_omega_dt() {
-                Some(0.0) => {
-                    " and with gamma < 0.5 amplifies every mode: the run will grow without bound"
-                        .to_string()
-                }
-                Some(omega_dt) => {
-                    let w = highest_omega(mesh, &built);
-                    let dt_max = omega_dt / w;
-                    format!(
-                        ": it needs omega dt < {omega_dt:.3}; the stiffest element's mode (omega <= {w:.4e} rad/s) needs dt < {dt_max:.3e} s{}",
-                        if params.dt >= dt_max { format!(", and run.dt = {} s is above that, so the run may blow up", params.dt) } else { String::new() }
-                    )
-                }
-                None => String::new(),
-            };
-            warnings.push(format!(
-                "Newmark beta = {}, gamma = {} is only conditionally stable (unconditional needs gamma >= 0.5 and beta >= (gamma + 0.5)^2/4){limit}",
+        match nm.critical_omega_dt() {
+            Some(0.0) => warnings.push(format!(
+                "Newmark gamma = {} < 0.5 adds negative damping: every mode grows, whatever dt; use gamma = 0.5, beta = 0.25",
+                params.gamma
+            )),
+            Some(omega_dt) => {
+                let w = highest_omega(mesh, &built);
+                let dt_max = omega_dt / w;
+                let over = if params.dt >= dt_max {
+                    format!(", and run.dt = {} s is above that, so the run may blow up", params.dt)
+                } else {
+                    String::new()
+                };
+                warnings.push(format!(
+                    "Newmark beta = {}, gamma = {} is only conditionally stable (unconditional needs gamma >= 0.5 and beta >= (gamma + 0.5)^2/4): it needs omega dt < {omega_dt:.3}; the stiffest element's mode (omega <= {w:.4e} rad/s) needs dt < {dt_max:.3e} s{over}",
+                    params.beta, params.gamma
+                ));
+            }
+            None if !nm.unconditionally_stable() => warnings.push(format!(
+                "Newmark beta = {}, gamma = {} lies outside the unconditionally stable range (gamma >= 0.5 and beta >= (gamma + 0.5)^2/4)",
                 params.beta, params.gamma
-            ));
+            )),
+            None => {}
         }
         if let Some((f, t)) = fastest_mode(&built) {
             if params.dt > t / 10.0 {
