@@ -21,6 +21,7 @@ L, N, E, I, RHO, C = 100.0, 100, 207e9, 0.174, 20000.0, 1750.0
 P, V, DT = 21300.0, 72.0 / 3.6, 1e-3
 H = L / N
 STEPS = int(np.ceil(L / V / DT - 1e-9))
+REPEATS_OPENSEES, REPEATS_VBI = 3, 9
 times = np.arange(STEPS + 1) * DT
 
 
@@ -110,22 +111,29 @@ probes = [50.0]
         path = os.path.join(d, "case.toml")
         with open(path, "w") as f:
             f.write(case)
-        t0 = time.perf_counter()
-        subprocess.run([VBI, "simulate", path, "--out", os.path.join(d, "out")], check=True, stdout=subprocess.DEVNULL)
-        wall = time.perf_counter() - t0
+        walls = []
+        for _ in range(REPEATS_VBI):
+            out = os.path.join(d, "out")
+            t0 = time.perf_counter()
+            subprocess.run([VBI, "simulate", path, "--out", out, "--force"], check=True, stdout=subprocess.DEVNULL)
+            walls.append(time.perf_counter() - t0)
+        wall = float(np.median(walls))
         with open(os.path.join(d, "out", "history.csv")) as f:
             rows = list(csv.DictReader(f))
         return np.array([float(r["deflection_50_m"]) for r in rows]), wall
 
 
 if __name__ == "__main__":
-    mid_os, build_os, run_os = opensees()
+    runs = [opensees() for _ in range(REPEATS_OPENSEES)]
+    mid_os = runs[0][0]
+    build_os = float(np.median([r[1] for r in runs]))
+    run_os = float(np.median([r[2] for r in runs]))
     mid_vbi, wall_vbi = vbi()
     n = min(len(mid_os), len(mid_vbi))
     err = np.linalg.norm(mid_os[:n] - mid_vbi[:n]) / np.linalg.norm(mid_os[:n])
     print(f"steps: {STEPS}, midspan peak: OpenSees {mid_os.min():.6e} m, vbi {mid_vbi.min():.6e} m")
     print(f"relative L2 difference of the midspan histories: {err:.3e} (required < 1e-4)")
-    print(f"OpenSees: model build {build_os:.3f} s, transient analysis {run_os:.3f} s")
-    print(f"vbi: whole `vbi simulate` process (parse, assemble, run, write CSVs) {wall_vbi:.3f} s")
+    print(f"OpenSees (median of {REPEATS_OPENSEES}): model build {build_os:.3f} s, transient analysis {run_os:.3f} s")
+    print(f"vbi (median of {REPEATS_VBI}): whole `vbi simulate` process (parse, assemble, run, write CSVs) {wall_vbi:.3f} s")
     print(f"ratio OpenSees analysis / vbi process: {run_os / wall_vbi:.1f}")
     sys.exit(0 if err < 1e-4 else 1)
