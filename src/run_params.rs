@@ -1,0 +1,120 @@
+//! Settings of one crossing (SI units; km/h only at the edges) and the crossing's duration.
+
+pub use crate::direction::Direction;
+use crate::error::{Result, VbiError};
+use crate::mesh::Mesh;
+use crate::newmark::Newmark;
+
+/// Run settings (SI units; the CLI converts km/h).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunParams {
+    /// initial speed of the vehicle, m/s
+    pub speed: f64,
+    /// constant acceleration, m/s²
+    pub acceleration: f64,
+    pub dt: f64,
+    pub beta: f64,
+    pub gamma: f64,
+    /// free vibration after the last axle leaves, s
+    pub after_exit: f64,
+    pub gravity: f64,
+    /// probe positions, m
+    pub probes: Vec<f64>,
+    /// include v ∂y/∂x in ẇ (and the convective terms of eq. 4 for rigid masses)
+    pub convective: bool,
+    /// record the bridge's mechanical energy ½ẏᵀMẏ + ½yᵀKy every step
+    pub record_energy: bool,
+    /// keep the nodal deflection and moment fields every this many steps (0: never), for
+    /// waterfall figures
+    pub snapshot_every: usize,
+    /// record probe, vehicle and contact histories (a sweep needs only the envelopes)
+    pub histories: bool,
+    /// envelopes on points this far apart (m) instead of at the nodes, so meshes can be compared
+    /// at the same x
+    pub envelope_spacing: Option<f64>,
+    /// which end the vehicle enters from
+    pub direction: Direction,
+}
+
+impl RunParams {
+    /// Deck coordinate at time t of the axle `offset` metres behind the front axle.
+    pub fn axle_x(&self, mesh: &Mesh, t: f64, offset: f64) -> f64 {
+        let s = self.speed * t + 0.5 * self.acceleration * t * t;
+        self.direction.position(mesh.start(), mesh.end(), s, offset)
+    }
+}
+
+impl Default for RunParams {
+    fn default() -> Self {
+        RunParams {
+            speed: 20.0,
+            acceleration: 0.0,
+            dt: 1e-3,
+            beta: 0.25,
+            gamma: 0.5,
+            after_exit: 0.0,
+            gravity: 9.81,
+            probes: vec![],
+            convective: true,
+            record_energy: false,
+            snapshot_every: 0,
+            histories: true,
+            envelope_spacing: None,
+            direction: Direction::LeftToRight,
+        }
+    }
+}
+
+impl RunParams {
+    pub fn validate(&self) -> Result<()> {
+        let bad = |k: &str, m: String| Err(VbiError::input("", k, m));
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            return bad(
+                "run.speed_kmh",
+                format!("= {} km/h: expected a speed > 0", self.speed * 3.6),
+            );
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return bad(
+                "run.dt",
+                format!("= {} s: expected a time step > 0", self.dt),
+            );
+        }
+        if !self.acceleration.is_finite() {
+            return bad(
+                "run.acceleration",
+                format!("= {}: expected a finite number in m/s^2", self.acceleration),
+            );
+        }
+        if !(self.after_exit.is_finite() && self.after_exit >= 0.0) {
+            return bad(
+                "run.after_exit",
+                format!("= {} s: expected a duration >= 0", self.after_exit),
+            );
+        }
+        if !(self.gravity.is_finite() && self.gravity >= 0.0) {
+            return bad(
+                "run.gravity",
+                format!("= {}: expected a finite number >= 0 in m/s^2", self.gravity),
+            );
+        }
+        Newmark::new(self.beta, self.gamma, self.dt).map(|_| ())
+    }
+}
+
+/// Time until the last axle leaves the deck under u(t) = v t + ½ a t².
+pub fn exit_time(params: &RunParams, distance: f64) -> Result<f64> {
+    let (v, a) = (params.speed, params.acceleration);
+    if a == 0.0 {
+        return Ok(distance / v);
+    }
+    let disc = v * v + 2.0 * a * distance;
+    if disc < 0.0 {
+        return Err(VbiError::input(
+            "",
+            "run.acceleration",
+            format!("= {a} m/s^2: the vehicle stops after {:.3} m, before its last axle leaves the bridge ({distance:.3} m)", -v * v / (2.0 * a)),
+        ));
+    }
+    Ok((disc.sqrt() - v) / a)
+}
