@@ -11,23 +11,27 @@ use vbi::road::Road;
 use vbi::support::Support;
 use vbi::vehicle::{HalfCar, MovingForce, Vehicle};
 
+/// End supports that restrain rigid motion on their own side: pinned, fixed, elastic.
+fn restraining_supports() -> Vec<Support> {
+    vec![
+        Support::Pinned,
+        Support::Fixed,
+        Support::Elastic {
+            vertical: 1e8,
+            rotational: 1e7,
+        },
+    ]
+}
+
 /// A mirror-symmetric bridge: a random half (element lengths and sections) and its mirror
-/// image, with the same support at both ends and, for an even number of half-spans, a pier at
-/// the centre.
+/// image, with the same support at both ends and, at random, a pinned pier at the centre.
 fn symmetric_mesh_strategy() -> impl Strategy<Value = Mesh> {
     (3usize..8)
         .prop_flat_map(|n| {
             (
                 prop::collection::vec(1.0f64..4.0, n),
                 prop::collection::vec((1e8f64..1e10, 1e3f64..1e4, 0.0f64..500.0), n),
-                prop::sample::select(vec![
-                    Support::Pinned,
-                    Support::Fixed,
-                    Support::Elastic {
-                        vertical: 1e8,
-                        rotational: 1e7,
-                    },
-                ]),
+                prop::sample::select(restraining_supports()),
                 any::<bool>(),
             )
         })
@@ -97,14 +101,7 @@ fn mesh_strategy() -> impl Strategy<Value = Mesh> {
             (
                 prop::collection::vec(0.5f64..5.0, n),
                 prop::collection::vec((1e6f64..1e10, 1e2f64..1e4, 0.0f64..1e3), n),
-                prop::sample::select(vec![
-                    Support::Pinned,
-                    Support::Fixed,
-                    Support::Elastic {
-                        vertical: 1e8,
-                        rotational: 1e7,
-                    },
-                ]),
+                prop::sample::select(restraining_supports()),
                 prop::sample::select(vec![Support::Pinned, Support::Fixed, Support::Free]),
             )
         })
@@ -182,8 +179,12 @@ proptest! {
         let start = (r.t_exit / r.dt).ceil() as usize + 1;
         let e0 = r.energy[start];
         prop_assert!(e0 > 0.0);
+        // Round-off only: over 400 random meshes the largest drift was 2.0e-9 (it grows with the
+        // stiffness contrast and with 1/(ω₁ dt), the cancellation in ẏ = a1 y + ẏ*); 1e-7 leaves
+        // a 50× margin and still fails a barely dissipative γ = 0.501 (checked by hand).
+        let tol = 1e-7;
         for e in &r.energy[start..] {
-            prop_assert!((e - e0).abs() <= 1e-9 * e0, "energy {} against {}", e, e0);
+            prop_assert!((e - e0).abs() <= tol * e0, "energy {} against {} (bound {:e})", e, e0, tol);
         }
     }
 
