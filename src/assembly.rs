@@ -54,6 +54,24 @@ impl DofMap {
     }
 }
 
+/// "the rotation of node 12 (x = 48 m)" for equation number `dof`.
+pub fn describe_dof(mesh: &Mesh, sys: &BridgeSystem, dof: usize) -> Option<String> {
+    sys.dofs.node_dofs.iter().enumerate().find_map(|(node, d)| {
+        let kind = if d[0] == Some(dof) {
+            "deflection"
+        } else if d[1] == Some(dof) {
+            "rotation"
+        } else {
+            return None;
+        };
+        Some(format!(
+            "the {kind} of node {} (x = {} m)",
+            node + 1,
+            mesh.nodes[node]
+        ))
+    })
+}
+
 /// The assembled bridge: DOF map, one pattern, and the values of M, K and C on it.
 #[derive(Debug, Clone)]
 pub struct BridgeSystem {

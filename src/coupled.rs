@@ -381,7 +381,7 @@ pub fn simulate(
             .map_err(|i| {
                 // name the first DOF that is no longer finite, bridge first, then the vehicle
                 let what = match y[..n].iter().position(|v| !v.is_finite()) {
-                    Some(d) => crate::factor::describe_dof(mesh, sys, d),
+                    Some(d) => crate::assembly::describe_dof(mesh, sys, d),
                     None => z
                         .iter()
                         .position(|v| !v.is_finite())

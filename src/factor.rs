@@ -46,7 +46,7 @@ impl FactorError {
             FactorError::Other(m) => return m.clone(),
         };
         let at = dof
-            .and_then(|d| describe_dof(mesh, sys, d))
+            .and_then(|d| crate::assembly::describe_dof(mesh, sys, d))
             .unwrap_or_else(|| "an unknown DOF".into());
         let cause = if let FactorError::NonFinite { .. } = self {
             "an entry is NaN or infinite: check the section values and the time step".to_string()
@@ -79,24 +79,6 @@ impl FactorError {
         };
         format!("at {at}: {cause}")
     }
-}
-
-/// "the rotation of node 12 (x = 48 m)" for equation number `dof`.
-pub fn describe_dof(mesh: &Mesh, sys: &BridgeSystem, dof: usize) -> Option<String> {
-    sys.dofs.node_dofs.iter().enumerate().find_map(|(node, d)| {
-        let kind = if d[0] == Some(dof) {
-            "deflection"
-        } else if d[1] == Some(dof) {
-            "rotation"
-        } else {
-            return None;
-        };
-        Some(format!(
-            "the {kind} of node {} (x = {} m)",
-            node + 1,
-            mesh.nodes[node]
-        ))
-    })
 }
 
 /// L Lᵀ = A with A given by a value array over `BridgeSystem`'s pattern.
