@@ -83,6 +83,13 @@ impl Road {
     pub fn from_csv(path: &Path, length: f64) -> Result<Road> {
         let name = path.display().to_string();
         let err = |m: String| VbiError::input(&name, "road.path", m);
+        // a row's line in the file: the header is line 1 and fields hold no line breaks
+        let at = |line: usize, m: String| VbiError::Input {
+            file: name.clone(),
+            line: Some(line),
+            key: "road.path".into(),
+            message: m,
+        };
         let mut rd = csv::Reader::from_path(path).map_err(|e| err(format!("cannot read: {e}")))?;
         let headers = rd.headers().map_err(|e| err(format!("{e}")))?.clone();
         if headers.len() != 2 || &headers[0] != "x_m" || &headers[1] != "r_m" {
@@ -93,16 +100,18 @@ impl Road {
         }
         let (mut x, mut r) = (Vec::new(), Vec::new());
         for (i, rec) in rd.records().enumerate() {
-            let rec = rec.map_err(|e| err(format!("row {}: {e}", i + 2)))?;
+            let rec = rec.map_err(|e| at(i + 2, format!("row {}: {e}", i + 2)))?;
             let parse = |k: usize| -> Result<f64> {
-                let v: f64 = rec[k]
-                    .trim()
-                    .parse()
-                    .map_err(|_| err(format!("row {}: `{}` is not a number", i + 2, &rec[k])))?;
+                let v: f64 = rec[k].trim().parse().map_err(|_| {
+                    at(
+                        i + 2,
+                        format!("row {}: `{}` is not a number", i + 2, &rec[k]),
+                    )
+                })?;
                 if v.is_finite() {
                     Ok(v)
                 } else {
-                    Err(err(format!("row {}: non-finite value {v}", i + 2)))
+                    Err(at(i + 2, format!("row {}: non-finite value {v}", i + 2)))
                 }
             };
             x.push(parse(0)?);
@@ -113,12 +122,15 @@ impl Road {
         }
         for (i, w) in x.windows(2).enumerate() {
             if w[1] <= w[0] {
-                return Err(err(format!(
-                    "row {}: x_m = {} after {}: rows must be sorted by strictly increasing x_m",
+                return Err(at(
                     i + 3,
-                    w[1],
-                    w[0]
-                )));
+                    format!(
+                        "row {}: x_m = {} after {}: rows must be sorted by strictly increasing x_m",
+                        i + 3,
+                        w[1],
+                        w[0]
+                    ),
+                ));
             }
         }
         let mut steps: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
@@ -126,7 +138,7 @@ impl Road {
         let spacing = steps[steps.len() / 2];
         for (i, w) in x.windows(2).enumerate() {
             if w[1] - w[0] > 10.0 * spacing && x.len() > 2 {
-                return Err(err(format!("rows {} and {}: gap from {} m to {} m, over 10 times the median spacing {spacing} m", i + 2, i + 3, w[0], w[1])));
+                return Err(at(i + 3, format!("rows {} and {}: gap from {} m to {} m, over 10 times the median spacing {spacing} m", i + 2, i + 3, w[0], w[1])));
             }
         }
         if x[0] > 0.0 || x[x.len() - 1] < length {

@@ -499,7 +499,7 @@ fn bad_road_tables_meshes_and_values_exit_2_naming_what_is_wrong() {
                 "unsorted",
             ),
             vec![
-                "unsorted.csv",
+                "unsorted.csv:8: ",
                 "`road.path`",
                 "row 8",
                 "strictly increasing",
@@ -508,7 +508,7 @@ fn bad_road_tables_meshes_and_values_exit_2_naming_what_is_wrong() {
         (
             "gap",
             road(&format!("x_m,r_m\n0,0\n0.5,0\n1,0\n{}", "100,0\n"), "gap"),
-            vec!["gap.csv", "`road.path`", "gap from 1 m to 100 m"],
+            vec!["gap.csv:5: ", "`road.path`", "gap from 1 m to 100 m"],
         ),
         (
             "nan",
@@ -516,7 +516,7 @@ fn bad_road_tables_meshes_and_values_exit_2_naming_what_is_wrong() {
                 &format!("x_m,r_m\n{}", good_rows.replace("\n7,0\n", "\n7,NaN\n")),
                 "nan",
             ),
-            vec!["nan.csv", "row 9", "non-finite"],
+            vec!["nan.csv:9: ", "row 9", "non-finite"],
         ),
         (
             "short",
