@@ -382,10 +382,7 @@ pub fn simulate(
                 // name the first DOF that is no longer finite, bridge first, then the vehicle
                 let what = match y[..n].iter().position(|v| !v.is_finite()) {
                     Some(d) => crate::assembly::describe_dof(mesh, sys, d),
-                    None => z
-                        .iter()
-                        .position(|v| !v.is_finite())
-                        .map(|k| format!("the vehicle's {}", res.vehicle_names[k])),
+                    None => res.nonfinite_vehicle_dof(z),
                 }
                 .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i]));
                 let hint = if nm.unconditionally_stable() {
@@ -412,18 +409,16 @@ pub fn simulate(
         // at t = 0 the vehicle rests in static equilibrium, so each tyre carries its static load
         forces[a] = ax.static_load;
     }
-    let dir = params.direction;
-    let (x_end, sgn) = (mesh.end(), dir.sign());
+    let (dir, x_end) = (params.direction, mesh.end());
     initial_acceleration(mesh, sys, vehicle, dir, &mut ydd)?;
     let xf0 = dir.position(x0, x_end, 0.0, 0.0);
     record(0, 0.0, xf0, &y, &yd, &ydd, &z, &forces, &mut res)?;
 
     for step in 1..=steps {
         let t = step as f64 * params.dt;
-        let u = params.speed * t + 0.5 * params.acceleration * t * t;
+        let u = params.travelled(t);
         // velocity and acceleration along +x (eqs. 3–4 differentiate along the deck)
-        let v = sgn * (params.speed + params.acceleration * t);
-        let acc = sgn * params.acceleration;
+        let (v, acc) = (params.velocity_x(t), params.acceleration_x());
         let xf = dir.position(x0, x_end, u, 0.0);
         nm.predict(&y[..n], &yd[..n], &ydd[..n], &mut yds[..n], &mut ydds[..n]);
         nm.predict(&z, &zd, &zdd, &mut zds, &mut zdds);
@@ -631,7 +626,7 @@ pub fn simulate(
                 res.contact_loss = Some(ContactLoss {
                     axle: a,
                     t,
-                    x: xf - sgn * ax.offset,
+                    x: dir.position(x0, x_end, u, ax.offset),
                 });
             }
         }

@@ -75,16 +75,21 @@ pub fn consistent(mu: f64, h: f64) -> [[f64; 4]; 4] {
 /// limits a conditionally stable time step. λ_max = C EI/(μ h⁴) with C from the unit element.
 pub fn highest_omega(ei: f64, mu: f64, h: f64) -> f64 {
     use nalgebra::Matrix4;
-    let k = Matrix4::from_fn(|i, j| stiffness(1.0, 1.0)[i][j]);
-    let m = Matrix4::from_fn(|i, j| consistent(1.0, 1.0)[i][j]);
-    let c = match m.cholesky() {
-        Some(ch) => {
-            let li = ch.l().try_inverse().unwrap_or_else(Matrix4::zeros);
-            let a = li * k * li.transpose();
-            a.symmetric_eigen().eigenvalues.max()
+    static UNIT: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    let c = *UNIT.get_or_init(|| {
+        let k = Matrix4::from_fn(|i, j| stiffness(1.0, 1.0)[i][j]);
+        let m = Matrix4::from_fn(|i, j| consistent(1.0, 1.0)[i][j]);
+        match m.cholesky() {
+            Some(ch) => {
+                let li = ch.l().try_inverse().unwrap_or_else(Matrix4::zeros);
+                (li * k * li.transpose())
+                    .symmetric_eigen()
+                    .eigenvalues
+                    .max()
+            }
+            None => f64::INFINITY,
         }
-        None => f64::INFINITY,
-    };
+    });
     (c * ei / (mu * h.powi(4))).sqrt()
 }
 

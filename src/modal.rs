@@ -161,13 +161,12 @@ pub fn simulate_modal(
         DMatrix::zeros(0, 0)
     };
     let omega2: Vec<f64> = (1..=n).map(|i| basis.omega2(i)).collect();
-    // front-axle position, velocity and acceleration along +x (signed by the direction)
-    let (dir, sgn) = (params.direction, params.direction.sign());
-    let pos = |t: f64| {
-        let s = params.speed * t + 0.5 * params.acceleration * t * t;
-        dir.position(x0, x0 + len, s, 0.0)
+    // axle positions, velocity and acceleration along +x (signed by the direction)
+    let axle_x = |t: f64, offset: f64| {
+        params
+            .direction
+            .position(x0, x0 + len, params.travelled(t), offset)
     };
-    let vel = |t: f64| sgn * (params.speed + params.acceleration * t);
     let conv = params.convective;
     let on_deck = |x: f64| x >= x0 && x <= x0 + len;
 
@@ -180,9 +179,8 @@ pub fn simulate_modal(
         let (q, rest) = x.split_at(n);
         let (z, rest) = rest.split_at(nv);
         let (qd, zd) = rest.split_at(n);
-        let u = pos(t);
-        let v = vel(t);
-        let acc = sgn * params.acceleration;
+        let v = params.velocity_x(t);
+        let acc = params.acceleration_x();
         for i in 0..n {
             // N q̈ + c q̇ + S q: per unit ρ after the division below
             fq[i] = -basis.c * qd[i] - basis.rho * omega2[i] * q[i];
@@ -194,7 +192,7 @@ pub fn simulate_modal(
         }
         let mut rigid = false;
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = u - sgn * ax.offset;
+            let xa = axle_x(t, ax.offset);
             if !on_deck(xa) {
                 continue;
             }
@@ -245,7 +243,7 @@ pub fn simulate_modal(
             }
             for (a, ax) in vehicle.axles.iter().enumerate() {
                 if let Contact::Rigid { mass } = ax.contact {
-                    if on_deck(u - sgn * ax.offset) {
+                    if on_deck(axle_x(t, ax.offset)) {
                         let ph = &phi[a * n..(a + 1) * n];
                         for i in 0..n {
                             for k in 0..n {
@@ -329,9 +327,8 @@ pub fn simulate_modal(
         let (z, rest) = rest.split_at(nv);
         let (qd, zd) = rest.split_at(n);
         let qdd = &dx[n + nv..2 * n + nv];
-        let u = pos(t);
         res.times.push(t);
-        res.x_front.push(u);
+        res.x_front.push(axle_x(t, 0.0));
         for k in 0..np {
             let tab = &probe_tab[k];
             let dot = |c: usize, v: &[f64]| tab.iter().zip(v).map(|(p, qk)| p[c] * qk).sum::<f64>();
@@ -344,10 +341,10 @@ pub fn simulate_modal(
         for (k, zk) in z.iter().enumerate() {
             res.vehicle[k].push(*zk);
         }
-        let v = vel(t);
+        let (v, acc) = (params.velocity_x(t), params.acceleration_x());
         let cv = if conv { v } else { 0.0 };
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = u - sgn * ax.offset;
+            let xa = axle_x(t, ax.offset);
             let on = on_deck(xa) && t > 0.0;
             let [r, r1, r2] = if on { road.at(xa - x0, len) } else { [0.0; 3] };
             let shapes: Vec<[f64; 4]> = if on {
@@ -371,13 +368,13 @@ pub fn simulate_modal(
                                     - zd[dof])
                     }
                     Contact::Rigid { mass } if on => {
-                        let ca = if conv { sgn * params.acceleration } else { 0.0 };
+                        let ca = if conv { acc } else { 0.0 };
                         mass * (dot(0, qdd)
                             + 2.0 * cv * dot(1, qd)
                             + cv * cv * dot(2, q)
                             + ca * dot(1, q)
                             + v * v * r2
-                            + sgn * params.acceleration * r1)
+                            + acc * r1)
                     }
                     Contact::Rigid { .. } => 0.0,
                 };
@@ -395,10 +392,8 @@ pub fn simulate_modal(
             .map_err(|i| {
                 let what = match q.iter().position(|v| !v.is_finite()) {
                     Some(k) => format!("the amplitude of mode {}", k + 1),
-                    None => z
-                        .iter()
-                        .position(|v| !v.is_finite())
-                        .map(|k| format!("the vehicle's {}", res.vehicle_names[k]))
+                    None => res
+                        .nonfinite_vehicle_dof(z)
                         .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i])),
                 };
                 VbiError::Numerical(format!(

@@ -37,10 +37,25 @@ pub struct RunParams {
 }
 
 impl RunParams {
+    /// Distance the front axle has travelled from the entry end at time t: v t + ½ a t², m.
+    pub fn travelled(&self, t: f64) -> f64 {
+        self.speed * t + 0.5 * self.acceleration * t * t
+    }
+
+    /// dx/dt of every axle along the deck coordinate, signed by the direction, m/s.
+    pub fn velocity_x(&self, t: f64) -> f64 {
+        self.direction.sign() * (self.speed + self.acceleration * t)
+    }
+
+    /// d²x/dt² of every axle along the deck coordinate, m/s².
+    pub fn acceleration_x(&self) -> f64 {
+        self.direction.sign() * self.acceleration
+    }
+
     /// Deck coordinate at time t of the axle `offset` metres behind the front axle.
     pub fn axle_x(&self, mesh: &Mesh, t: f64, offset: f64) -> f64 {
-        let s = self.speed * t + 0.5 * self.acceleration * t * t;
-        self.direction.position(mesh.start(), mesh.end(), s, offset)
+        self.direction
+            .position(mesh.start(), mesh.end(), self.travelled(t), offset)
     }
 }
 

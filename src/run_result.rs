@@ -109,6 +109,13 @@ impl RunResult {
 }
 
 impl RunResult {
+    /// "the vehicle's <name>" for the first non-finite entry of the vehicle state `z`.
+    pub fn nonfinite_vehicle_dof(&self, z: &[f64]) -> Option<String> {
+        z.iter()
+            .position(|v| !v.is_finite())
+            .map(|k| format!("the vehicle's {}", self.vehicle_names[k]))
+    }
+
     /// Fold one instant's fields (deflection `w`, moment `m` at the envelope points) into the
     /// envelopes, the seed's y_max^x(t) and M_max^x(t), and, when `snapshot`, the kept fields.
     /// Err(i) names the first point whose value is not finite.
