@@ -3,13 +3,13 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
-use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, RunParams};
-use vbi::mesh::{Mesh, Section};
-use vbi::modes::{self, ModeParams};
-use vbi::road::Road;
-use vbi::support::Support;
-use vbi::vehicle::{HalfCar, MovingForce, Vehicle};
+use vbi::BridgeSystem;
+use vbi::Road;
+use vbi::Support;
+use vbi::{modes, ModeParams};
+use vbi::{simulate, RunParams};
+use vbi::{HalfCar, MovingForce, Vehicle};
+use vbi::{Mesh, Section};
 
 const SEED: Section = Section {
     ei: 207e9 * 0.174,
@@ -110,7 +110,7 @@ criterion_main!(benches);
 /// The baseline of issue 6: the same number of plain single-column solves of the bridge's
 /// effective matrix (seed bridge, 100 elements, dt = 1 ms) as a seed crossing has steps.
 fn plain_solves(c: &mut Criterion) {
-    use vbi::factor::SpdFactor;
+    use vbi::SpdFactor;
     let mesh = seed_mesh(100);
     let sys = BridgeSystem::assemble(&mesh);
     let a0 = 4.0 / (1e-3 * 1e-3);
@@ -136,7 +136,7 @@ fn plain_solves(c: &mut Criterion) {
 /// `SpdFactor` chooses and by faer's sparse Cholesky (`SpdFactor::sparse`): one column, and
 /// the three a half-car step solves at once.
 fn single_solve(c: &mut Criterion) {
-    use vbi::factor::SpdFactor;
+    use vbi::SpdFactor;
     let mut g = c.benchmark_group("single_solve");
     for n in [100, 1_000, 10_000] {
         let mesh = seed_mesh(n);
@@ -170,8 +170,8 @@ fn single_solve(c: &mut Criterion) {
 
 /// A full seed crossing by the seed's modal method (4 modes, Dormand–Prince 5(4)).
 fn seed_crossing_modal(c: &mut Criterion) {
-    use vbi::dopri::DopriParams;
-    use vbi::modal::{simulate_modal, ModalBasis};
+    use vbi::DopriParams;
+    use vbi::{simulate_modal, ModalBasis};
     let mesh = seed_mesh(100);
     let basis = ModalBasis::for_mesh(&mesh, 4).unwrap();
     let veh = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
@@ -201,9 +201,9 @@ fn seed_crossing_modal(c: &mut Criterion) {
 
 /// The default sweep (81 speeds + refinement, FE, seed case, no figures) on all cores and on one.
 fn default_sweep(c: &mut Criterion) {
-    use vbi::case::Case;
-    use vbi::model::{Method, Scenario};
-    use vbi::sweep::{sweep, SweepParams};
+    use vbi::Case;
+    use vbi::{sweep, SweepParams};
+    use vbi::{Method, Scenario};
     let sc = Scenario::from_case(&Case::seed(), None).unwrap();
     let mut g = c.benchmark_group("default_sweep");
     g.sample_size(10);

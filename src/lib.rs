@@ -1,48 +1,47 @@
 //! vbi — vehicle–bridge interaction with Hermite beam finite elements.
 //!
-//! Data flow: case file → model (mesh, supports) → assembled bridge (sparse M, K, C) →
-//! analyses (modes; later the coupled time loop) → files.
+//! Layers, each a folder, importing only from the layers above it in this list:
+//! `model` (plain physics values) ← `input` (files into model values) ← `reference`, `results`
+//! ← `modal`, `fe` ← `studies` ← `report` ← the CLI in `main.rs`.
 
-pub mod analytic;
-pub mod assembly;
-pub mod banded;
-pub mod budget;
-pub mod case;
-pub mod closed_form;
-pub mod comfort;
-pub mod contact;
-pub mod convergence;
-pub mod coupled;
-pub mod diagnostics;
-pub mod direction;
-pub mod dopri;
-pub mod eigenfunctions;
-pub mod element;
-pub mod error;
-pub mod factor;
-pub mod figures;
-pub mod mesh;
-pub mod mesh_file;
-pub mod modal;
-pub mod model;
-pub mod modes;
-pub mod newmark;
-pub mod output;
-pub mod plot;
-pub mod progress;
-pub mod recovery;
-pub mod residual;
-pub mod response;
-pub mod ride;
-pub mod road;
-pub mod run_params;
-pub mod run_result;
-pub mod statics;
-pub mod support;
-pub mod sweep;
-pub mod tables;
-pub mod validation;
-pub mod vehicle;
-pub mod weighting;
+mod error;
+mod fe;
+mod input;
+mod modal;
+mod model;
+mod progress;
+mod reference;
+mod report;
+mod results;
+mod studies;
 
-pub use error::{Result, VbiError};
+// The API: the types a study is built from, and the function families by name.
+pub use error::{Result, VbiError, EXIT_INTERRUPTED};
+pub use fe::assembly::BridgeSystem;
+pub use fe::coupled::simulate;
+pub use fe::factor::SpdFactor;
+pub use fe::modes::ModeParams;
+pub use input::case::{Case, CaseSource, MAX_ELEMENTS, SEED_CASE};
+pub use modal::dopri::DopriParams;
+pub use modal::integrator::{simulate_modal, ModalBasis};
+pub use model::direction::Direction;
+pub use model::mesh::{Mesh, Section};
+pub use model::road::Road;
+pub use model::run_params::RunParams;
+pub use model::scenario::{fastest_mode, BridgeModel, Method, Scenario};
+pub use model::support::Support;
+pub use model::vehicle::{
+    self, AxleTrain, HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle,
+};
+pub use results::comfort::ComfortParams;
+pub use results::run_result::RunResult;
+pub use results::weighting::Weighting;
+pub use studies::sweep::{evaluate, sweep, Critical, RangeEnd, SweepParams, SweepResult};
+
+pub use fe::{modes, statics};
+pub use input::{diagnostics, mesh_file};
+pub use progress::with_hook;
+pub use reference::{analytic, closed_form};
+pub use report::{figures, output, plot, tables};
+pub use results::{comfort, response, weighting};
+pub use studies::{budget, convergence, validation};

@@ -4,12 +4,12 @@ use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vbi::case::Case;
-use vbi::error::{Result, VbiError};
-use vbi::model::{BridgeModel, Method, Scenario};
-use vbi::modes::{self, ModeParams};
 use vbi::output;
-use vbi::sweep::SweepParams;
+use vbi::Case;
+use vbi::SweepParams;
+use vbi::{modes, ModeParams};
+use vbi::{BridgeModel, Method, Scenario};
+use vbi::{Result, VbiError};
 
 #[derive(Parser)]
 #[command(
@@ -215,7 +215,7 @@ fn main() -> ExitCode {
     let _ = ctrlc::set_handler(|| {
         output::remove_temporaries();
         note!("interrupted: no output written");
-        std::process::exit(vbi::error::EXIT_INTERRUPTED);
+        std::process::exit(vbi::EXIT_INTERRUPTED);
     });
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -493,7 +493,7 @@ fn cmd_simulate(
     let start = std::time::Instant::now();
     let bar = progress_bar(est.steps);
     let tick = bar.clone();
-    let res = vbi::progress::with_hook(move |n| tick.inc(n), || sc.run_with(method));
+    let res = vbi::with_hook(move |n| tick.inc(n), || sc.run_with(method));
     bar.finish_and_clear();
     let res = res?;
     let elapsed = start.elapsed();
@@ -582,7 +582,7 @@ fn cmd_sweep(
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let res = vbi::sweep::sweep(&sc, method, &params, &|| bar.inc(1))?;
+    let res = vbi::sweep(&sc, method, &params, &|| bar.inc(1))?;
     bar.finish_and_clear();
     output::write_all_atomic(&output::sweep_files(dir.path(), &method.name(), &res))?;
     let speeds = vbi::figures::figure_speeds(&res, history.as_deref());
@@ -601,7 +601,7 @@ fn cmd_sweep(
     };
     dir.commit()?;
     let (d, m) = (res.deflection, res.moment);
-    let end_note = |c: &vbi::sweep::Critical| {
+    let end_note = |c: &vbi::Critical| {
         c.at_range_end.map_or(String::new(), |e| {
             format!(" (at the {} end of the range)", e.name())
         })
@@ -627,8 +627,8 @@ fn cmd_sweep(
     for (what, c) in [("deflection", &d), ("moment", &m)] {
         if let Some(e) = c.at_range_end {
             let flag = match e {
-                vbi::sweep::RangeEnd::Lower => "--from",
-                vbi::sweep::RangeEnd::Upper => "--to",
+                vbi::RangeEnd::Lower => "--from",
+                vbi::RangeEnd::Upper => "--to",
             };
             eprintln!(
                 "warning: the largest {what} is at the {} end of the range ({:.1} km/h): it bounds the critical speed rather than locating it; widen the range ({flag})",
@@ -697,7 +697,7 @@ fn cmd_validate(
     let inputs: Vec<PathBuf> = cases
         .iter()
         .filter_map(|c| match &c.source {
-            vbi::case::CaseSource::File(p) => Some(p.clone()),
+            vbi::CaseSource::File(p) => Some(p.clone()),
             _ => None,
         })
         .collect();
@@ -792,10 +792,10 @@ fn cmd_converge(
     // the element cap of the case file holds for the refined meshes too
     let spans = case.bridge.spans.as_ref().map_or(1, Vec::len);
     let finest = elements.iter().copied().max().unwrap_or(0);
-    if finest.saturating_mul(spans) > vbi::case::MAX_ELEMENTS {
+    if finest.saturating_mul(spans) > vbi::MAX_ELEMENTS {
         return Err(VbiError::Usage(format!(
             "--elements {finest} on {spans} span(s): more than {} elements in all",
-            vbi::case::MAX_ELEMENTS
+            vbi::MAX_ELEMENTS
         )));
     }
     let est = if case.vehicle_model.is_some() {
@@ -819,7 +819,7 @@ fn cmd_converge(
     let dir = output::OutputDir::create(&out, force, &case.input_files())?;
     let bar = progress_bar(est.steps);
     let tick = bar.clone();
-    let studies = vbi::progress::with_hook(
+    let studies = vbi::with_hook(
         move |n| tick.inc(n),
         || -> Result<_> {
             let rows = cv::mesh_study(&case, &elements, speed)?;
@@ -1029,8 +1029,8 @@ fn cmd_comfort(
     to: Option<f64>,
     json: bool,
 ) -> Result<()> {
-    use vbi::comfort::{self, ComfortParams};
-    let weighting: vbi::weighting::Weighting = weighting.parse()?;
+    use vbi::{comfort, ComfortParams};
+    let weighting: vbi::Weighting = weighting.parse()?;
     let h = comfort::read_history(file, column, time_column)?;
     if let Some(r) = &h.resampled {
         eprintln!(
@@ -1066,7 +1066,7 @@ fn cmd_comfort(
         );
         return Ok(());
     }
-    let unit = if weighting == vbi::weighting::Weighting::We {
+    let unit = if weighting == vbi::Weighting::We {
         "rad/s"
     } else {
         "m/s"

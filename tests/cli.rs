@@ -466,7 +466,7 @@ fn a_misspelt_key_gets_a_suggestion() {
 #[test]
 fn a_right_to_left_crossing_of_the_seed_bridge_mirrors_the_left_to_right_one() {
     let d = scratch("rtl");
-    let seed = include_str!("../src/seed_case.toml");
+    let seed = vbi::SEED_CASE;
     let case = d.join("rtl.toml");
     std::fs::write(
         &case,
@@ -500,7 +500,7 @@ fn a_right_to_left_crossing_of_the_seed_bridge_mirrors_the_left_to_right_one() {
 fn an_unstable_integration_is_warned_about_and_stopped_with_the_dof_named() {
     let d = scratch("unstable");
     let case = d.join("unstable.toml");
-    let seed = include_str!("../src/seed_case.toml");
+    let seed = vbi::SEED_CASE;
     assert!(seed.contains("beta = 0.25"));
     std::fs::write(&case, seed.replace("beta = 0.25", "beta = 0.01")).unwrap();
     let out = d.join("out");
@@ -529,7 +529,7 @@ fn an_unstable_integration_is_warned_about_and_stopped_with_the_dof_named() {
 #[test]
 fn bad_road_tables_meshes_and_values_exit_2_naming_what_is_wrong() {
     let d = scratch("badfiles");
-    let seed = include_str!("../src/seed_case.toml");
+    let seed = vbi::SEED_CASE;
     let road = |csv: &str, name: &str| {
         let p = d.join(format!("{name}.csv"));
         std::fs::write(&p, csv).unwrap();
@@ -650,7 +650,7 @@ fn bad_road_tables_meshes_and_values_exit_2_naming_what_is_wrong() {
 #[test]
 fn a_sweep_reports_the_speeds_where_a_tyre_lifts_off() {
     let d = scratch("liftoff");
-    let seed = include_str!("../src/seed_case.toml");
+    let seed = vbi::SEED_CASE;
     let case = d.join("rough.toml");
     std::fs::write(
         &case,

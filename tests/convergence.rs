@@ -1,8 +1,8 @@
 //! `vbi converge` studies: mesh orders against the closed form and from successive meshes, and
 //! the time-step order of Newmark's average acceleration.
 
-use vbi::case::{Case, CaseSource};
 use vbi::convergence::{dt_study, mesh_study, observed_orders, observed_orders_histories};
+use vbi::{Case, CaseSource};
 
 fn case(text: &str) -> Case {
     Case::parse(text, CaseSource::File("c.toml".into())).unwrap()

@@ -4,13 +4,13 @@
 //! References: PL³/48EI (midspan point load, any beam text) and Frýba's series (1999, §1.3).
 
 use vbi::analytic::{self, HingedBeam};
-use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, RunParams};
-use vbi::mesh::{Mesh, Section};
-use vbi::road::Road;
 use vbi::statics;
-use vbi::support::Support;
-use vbi::vehicle::{MovingForce, Vehicle};
+use vbi::BridgeSystem;
+use vbi::Road;
+use vbi::Support;
+use vbi::{simulate, RunParams};
+use vbi::{Mesh, Section};
+use vbi::{MovingForce, Vehicle};
 
 // the seed bridge (Esmailzadeh & Jalili 2003, §5)
 const L: f64 = 100.0;

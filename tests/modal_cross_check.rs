@@ -2,14 +2,14 @@
 //! differs) and against the FE solution of the same crossing.
 
 use vbi::analytic::{self, HingedBeam};
-use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, RunParams};
-use vbi::dopri::DopriParams;
-use vbi::mesh::{Mesh, Section};
-use vbi::modal::{simulate_modal, ModalBasis};
-use vbi::road::Road;
-use vbi::support::Support;
-use vbi::vehicle::{HalfCar, MovingForce, MovingMass, Vehicle};
+use vbi::BridgeSystem;
+use vbi::DopriParams;
+use vbi::Road;
+use vbi::Support;
+use vbi::{simulate, RunParams};
+use vbi::{simulate_modal, ModalBasis};
+use vbi::{HalfCar, MovingForce, MovingMass, Vehicle};
+use vbi::{Mesh, Section};
 
 const SEC: Section = Section {
     ei: 207e9 * 0.174,
@@ -116,7 +116,7 @@ fn fe_and_modal_agree_for_a_heavy_moving_mass() {
 fn fe_matches_the_modal_solution_with_exact_eigenfunctions_for_clamped_bridges() {
     // fixed–fixed, fixed–free (vehicle entering at the clamped end) and free–fixed (entering at
     // the free tip), fixed–pinned: a sprung mass crossing, FE against 30 exact modes
-    use vbi::vehicle::SprungMass;
+    use vbi::SprungMass;
     let veh = Vehicle::SprungMass(SprungMass {
         mass: 2.0e4,
         stiffness: 2.0e6,
@@ -158,7 +158,7 @@ fn a_vehicle_entering_at_a_cantilever_tip_starts_with_a_consistent_acceleration(
     // At t = 0 the axle load sits on the free tip, so M ÿ₀ = F₀ ≠ 0; with ÿ₀ = 0 instead, the
     // average-acceleration scheme carries the error for the whole run (it was 1.4e-3 on the body
     // history before the fix; Newmark's own O(dt²) error here is ~1e-5).
-    use vbi::vehicle::SprungMass;
+    use vbi::SprungMass;
     let veh = Vehicle::SprungMass(SprungMass {
         mass: 2.0e4,
         stiffness: 2.0e6,

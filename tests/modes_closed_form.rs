@@ -1,10 +1,10 @@
 //! FE natural frequencies against closed-form Euler–Bernoulli values (Blevins 1979, Table 8-1).
 
-use vbi::assembly::BridgeSystem;
 use vbi::closed_form::{self, SingleSpan};
-use vbi::mesh::{Mesh, Section};
-use vbi::modes::{self, ModeParams};
-use vbi::support::Support;
+use vbi::BridgeSystem;
+use vbi::Support;
+use vbi::{modes, ModeParams};
+use vbi::{Mesh, Section};
 
 // The seed bridge's section (Esmailzadeh & Jalili 2003, §5).
 const SEC: Section = Section {
@@ -298,15 +298,15 @@ fn a_20000_element_span_has_the_closed_form_frequencies() {
 /// failed there): C = αM + βK gives the 2 % ratio at those modes of the discrete spectrum.
 #[test]
 fn rayleigh_damping_fits_any_pair_of_modes() {
-    let text = include_str!("../src/seed_case.toml")
+    let text = vbi::SEED_CASE
         .replace("damping_per_length = 1750.0", "damping_per_length = 0.0")
         .replacen(
             "[vehicle]",
             "[bridge.rayleigh]\nratio = 0.02\nmodes = [150, 199]\n\n[vehicle]",
             1,
         );
-    let case = vbi::case::Case::parse(&text, vbi::case::CaseSource::Embedded).unwrap();
-    let sys = vbi::model::BridgeModel::from_case(&case)
+    let case = vbi::Case::parse(&text, vbi::CaseSource::Embedded).unwrap();
+    let sys = vbi::BridgeModel::from_case(&case)
         .unwrap()
         .assemble()
         .unwrap();

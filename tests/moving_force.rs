@@ -2,12 +2,12 @@
 //! linearity, and energy conservation in free vibration.
 
 use vbi::analytic::{self, HingedBeam};
-use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, RunParams};
-use vbi::mesh::{Mesh, Section};
-use vbi::road::Road;
-use vbi::support::Support;
-use vbi::vehicle::{MovingForce, Vehicle};
+use vbi::BridgeSystem;
+use vbi::Road;
+use vbi::Support;
+use vbi::{simulate, RunParams};
+use vbi::{Mesh, Section};
+use vbi::{MovingForce, Vehicle};
 
 // The seed bridge (Esmailzadeh & Jalili 2003, §5).
 const L: f64 = 100.0;
@@ -38,7 +38,7 @@ fn run(
     v: f64,
     dt: f64,
     after: f64,
-) -> vbi::coupled::RunResult {
+) -> vbi::RunResult {
     let (mesh, sys) = bridge(n, damping);
     let veh = Vehicle::MovingForce(MovingForce {
         loads: loads.to_vec(),

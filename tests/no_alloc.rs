@@ -4,8 +4,8 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use vbi::case::Case;
-use vbi::model::Scenario;
+use vbi::Case;
+use vbi::Scenario;
 
 struct Counting;
 
@@ -37,7 +37,7 @@ fn step_count_does_not_change_the_allocation_count() {
         let sys = sc.bridge.assemble().unwrap();
         let veh = sc.vehicle.build(9.81);
         let before = allocations();
-        let r = vbi::coupled::simulate(&sc.bridge.mesh, &sys, &veh, &sc.road, &sc.params).unwrap();
+        let r = vbi::simulate(&sc.bridge.mesh, &sys, &veh, &sc.road, &sc.params).unwrap();
         (allocations() - before, r.times.len())
     };
     let (a_fast, n_fast) = count(100.0);

@@ -1,11 +1,11 @@
 //! Non-uniform bridges: the stepped mesh file against an exact transfer-matrix solution, and the
 //! Rayleigh damping fit.
 
-use vbi::assembly::BridgeSystem;
-use vbi::case::{Case, CaseSource};
 use vbi::mesh_file;
-use vbi::model::BridgeModel;
-use vbi::modes::{self, ModeParams};
+use vbi::BridgeModel;
+use vbi::BridgeSystem;
+use vbi::{modes, ModeParams};
+use vbi::{Case, CaseSource};
 
 /// Exact Euler–Bernoulli frequencies of a hinged–hinged beam of piecewise-uniform segments
 /// (EI, ρ, length), by the transfer matrix of the state [w, w', EI w'', EI w'''] with the

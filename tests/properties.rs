@@ -1,15 +1,15 @@
 //! Property tests (proptest) over random meshes, sections and loads.
 
 use proptest::prelude::*;
-use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, Direction, RunParams, RunResult};
-use vbi::dopri::DopriParams;
-use vbi::factor::SpdFactor;
-use vbi::mesh::{Mesh, Section};
-use vbi::modal::{simulate_modal, ModalBasis};
-use vbi::road::Road;
-use vbi::support::Support;
-use vbi::vehicle::{HalfCar, MovingForce, Vehicle};
+use vbi::BridgeSystem;
+use vbi::DopriParams;
+use vbi::Road;
+use vbi::SpdFactor;
+use vbi::Support;
+use vbi::{simulate, Direction, RunParams, RunResult};
+use vbi::{simulate_modal, ModalBasis};
+use vbi::{HalfCar, MovingForce, Vehicle};
+use vbi::{Mesh, Section};
 
 /// End supports that restrain rigid motion on their own side: pinned, fixed, elastic.
 fn restraining_supports() -> Vec<Support> {

@@ -87,7 +87,7 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-const SEED: &str = include_str!("../src/seed_case.toml");
+const SEED: &str = vbi::SEED_CASE;
 
 /// The seed case with `key = value` lines replacing those keys.
 fn seed_with(changes: &[(&str, &str)]) -> String {

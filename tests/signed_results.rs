@@ -2,12 +2,12 @@
 //! a span, upward and downward deflections and the end shears of slow crossings, against the
 //! closed-form static influence lines of continuous and simply supported beams.
 
-use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, RunParams, RunResult};
-use vbi::mesh::{Mesh, Section};
-use vbi::road::Road;
-use vbi::support::Support;
-use vbi::vehicle::{MovingForce, Vehicle};
+use vbi::BridgeSystem;
+use vbi::Road;
+use vbi::Support;
+use vbi::{simulate, RunParams, RunResult};
+use vbi::{Mesh, Section};
+use vbi::{MovingForce, Vehicle};
 
 const EI: f64 = 207e9 * 0.174;
 const RHO: f64 = 20_000.0;

@@ -1,10 +1,10 @@
 //! Static deflections against beam-table closed forms (Roark's Formulas, 8th ed., Table 8.1).
 //! Hermite cubic elements reproduce nodal values exactly for point and uniform loads.
 
-use vbi::assembly::BridgeSystem;
-use vbi::mesh::{Mesh, Section};
 use vbi::statics;
-use vbi::support::Support;
+use vbi::BridgeSystem;
+use vbi::Support;
+use vbi::{Mesh, Section};
 
 const EI: f64 = 207e9 * 0.174;
 const L: f64 = 100.0;
@@ -110,7 +110,7 @@ fn all_free_supports_are_reported_as_a_mechanism() {
 
 #[test]
 fn mass_is_positive_definite_and_stiffness_semi_definite() {
-    use vbi::factor::SpdFactor;
+    use vbi::SpdFactor;
     let free = mesh(Support::Free, Support::Free, 12);
     let sys = BridgeSystem::assemble(&free);
     assert!(
@@ -174,8 +174,8 @@ fn refining_to_no_load_gives_zero() {
 fn quasi_static_crossing_maxima_match_the_central_load_formulas() {
     // one load crossing a hinged span: max deflection P L³/(48 EI) and max moment P L/4, both
     // with the load at midspan (a node here, and a time step lands the load on it)
-    use vbi::coupled::RunParams;
-    use vbi::vehicle::{MovingForce, Vehicle};
+    use vbi::RunParams;
+    use vbi::{MovingForce, Vehicle};
     let p = 1.0e5;
     let m = mesh(Support::Pinned, Support::Pinned, 20);
     let sys = BridgeSystem::assemble(&m);

@@ -1,8 +1,8 @@
 //! The seed's critical-speed study (Esmailzadeh & Jalili 2003, §5, Figs. 14–15).
 
-use vbi::case::Case;
-use vbi::model::{Method, Scenario};
-use vbi::sweep::{evaluate, sweep, SweepParams};
+use vbi::Case;
+use vbi::{evaluate, sweep, SweepParams};
+use vbi::{Method, Scenario};
 
 fn seed() -> Scenario {
     Scenario::from_case(&Case::seed(), None).unwrap()
@@ -105,9 +105,8 @@ fn the_modal_moment_critical_speed_moves_toward_fe_as_modes_are_added() {
         (m4.speed_kmh - fe.speed_kmh).abs(),
         (m10.speed_kmh - fe.speed_kmh).abs(),
     );
-    let rel = |c: &vbi::sweep::Critical| {
-        (c.at.moment.value - fe.at.moment.value).abs() / fe.at.moment.value
-    };
+    let rel =
+        |c: &vbi::Critical| (c.at.moment.value - fe.at.moment.value).abs() / fe.at.moment.value;
     assert!(
         g4 > 2.0 && g10 < g4 && g10 < 2.5,
         "FE {}: gap with 4 modes {g4}, with 10 modes {g10}",

@@ -1,12 +1,12 @@
 //! HSLM-A trains (EN 1991-2, Annex E) as axle trains: FE against Frýba's exact series.
 
 use vbi::analytic::{self, HingedBeam};
-use vbi::assembly::BridgeSystem;
-use vbi::coupled::{simulate, RunParams};
-use vbi::mesh::{Mesh, Section};
-use vbi::road::Road;
-use vbi::support::Support;
-use vbi::vehicle::{AxleTrain, Vehicle};
+use vbi::BridgeSystem;
+use vbi::Road;
+use vbi::Support;
+use vbi::{simulate, RunParams};
+use vbi::{AxleTrain, Vehicle};
+use vbi::{Mesh, Section};
 
 #[test]
 fn hslm_a1_on_a_simply_supported_span_matches_frybas_series() {

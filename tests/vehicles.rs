@@ -1,14 +1,14 @@
 //! Coupled crossings: the seed case end to end, the crossing time, and the limits that tie the
 //! vehicle models to each other (each limit exercises a different contact path).
 
-use vbi::assembly::BridgeSystem;
-use vbi::case::Case;
-use vbi::coupled::{simulate, RunParams, RunResult};
-use vbi::mesh::{Mesh, Section};
-use vbi::model::Scenario;
-use vbi::road::Road;
-use vbi::support::Support;
-use vbi::vehicle::{HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle};
+use vbi::BridgeSystem;
+use vbi::Case;
+use vbi::Road;
+use vbi::Scenario;
+use vbi::Support;
+use vbi::{simulate, RunParams, RunResult};
+use vbi::{HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle};
+use vbi::{Mesh, Section};
 
 fn bridge() -> (Mesh, BridgeSystem) {
     let sec = Section {
@@ -239,17 +239,17 @@ fn fastest_vehicle_mode_of_a_sprung_mass_is_its_closed_form() {
         damping: 0.0,
     })
     .build(9.81);
-    let (f, t) = vbi::model::fastest_mode(&v).unwrap();
+    let (f, t) = vbi::fastest_mode(&v).unwrap();
     assert!((f - 20.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-12 && (t * f - 1.0).abs() < 1e-15);
     // the seed half-car's fastest mode is the front axle hop, about √((kt1 + k1)/mt1)/2π ≈ 7.7 Hz
-    let (fh, _) = vbi::model::fastest_mode(&Vehicle::HalfCar(HalfCar::seed()).build(9.81)).unwrap();
+    let (fh, _) = vbi::fastest_mode(&Vehicle::HalfCar(HalfCar::seed()).build(9.81)).unwrap();
     assert!(fh > 6.0 && fh < 10.0, "{fh}");
 }
 
 #[test]
 fn a_coarse_step_for_the_vehicle_is_warned_about() {
-    let text = vbi::case::SEED_CASE.replace("dt = 0.001  ", "dt = 0.05   ");
-    let case = Case::parse(&text, vbi::case::CaseSource::File("c.toml".into())).unwrap();
+    let text = vbi::SEED_CASE.replace("dt = 0.001  ", "dt = 0.05   ");
+    let case = Case::parse(&text, vbi::CaseSource::File("c.toml".into())).unwrap();
     let sc = Scenario::from_case(&case, None).unwrap();
     assert!(
         sc.warnings

@@ -3,13 +3,13 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use vbi::case::{Case, CaseSource};
+use vbi::{Case, CaseSource};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
     if let Ok(case) = Case::parse(text, CaseSource::File("fuzz.toml".into())) {
         if case.bridge.mesh.is_none() {
-            let _ = vbi::model::Scenario::from_case(&case, None);
+            let _ = vbi::Scenario::from_case(&case, None);
         }
     }
     let _ = vbi::mesh_file::parse(text, "fuzz-mesh.toml");

@@ -9,10 +9,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
-use vbi::case::{Case, CaseSource};
-use vbi::error::VbiError;
-use vbi::model::{BridgeModel, Method, Scenario};
+use vbi::VbiError;
 use vbi::{output, tables};
+use vbi::{BridgeModel, Method, Scenario};
+use vbi::{Case, CaseSource};
 
 // ---------------------------------------------------------------------------------------------
 // errors and the GIL
@@ -483,7 +483,7 @@ fn json_text(v: &serde_json::Value) -> String {
 
 enum RunData {
     Live {
-        res: Box<vbi::coupled::RunResult>,
+        res: Box<vbi::RunResult>,
         speed_kmh: f64,
         statics: (f64, f64),
         inputs: Vec<PathBuf>,
@@ -647,7 +647,7 @@ fn simulate<'py>(
 struct Sweep {
     sc: Box<Scenario>,
     method: Method,
-    res: vbi::sweep::SweepResult,
+    res: vbi::SweepResult,
     inputs: Vec<PathBuf>,
 }
 
@@ -721,7 +721,7 @@ fn sweep<'py>(
                 "tolerance_kmh = {tolerance_kmh}: expected a width > 0 km/h"
             )));
         }
-        let params = vbi::sweep::SweepParams {
+        let params = vbi::SweepParams {
             from_kmh,
             to_kmh,
             step_kmh,
@@ -747,7 +747,7 @@ fn sweep<'py>(
         if let Some(w) = est.check("this sweep", allow_large)? {
             warnings.push(w);
         }
-        let res = vbi::sweep::sweep(&sc, method, &params, &|| {})?;
+        let res = vbi::sweep(&sc, method, &params, &|| {})?;
         for (what, c) in [("deflection", &res.deflection), ("moment", &res.moment)] {
             if let Some(e) = c.at_range_end {
                 warnings.push(format!(
@@ -802,7 +802,7 @@ fn modes<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let case = &case.get().case;
     let (rows, x, shapes, dofs) = detached(py, move || {
-        let params = vbi::modes::ModeParams {
+        let params = vbi::ModeParams {
             count,
             ..Default::default()
         };

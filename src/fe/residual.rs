@@ -1,0 +1,195 @@
+//! The shifted bridge operator `A = K + σM` applied in double-double (compensated) arithmetic,
+//! with K taken element by element, so that residuals `b − A x` are accurate on fine meshes.
+//!
+//! On a mesh of element length h over a length L, K's entries are of order EI/h³ while a smooth
+//! deflection's elastic forces are of order EI/L³: a residual formed in double precision loses
+//! about (L/h)³ of its digits to cancellation, and the assembled K + σM is itself rounded
+//! (its diagonal carries ε·24EI/h³, which swamps σM beyond a few thousand elements). A sparse
+//! Cholesky solve of that rounded matrix returns vectors whose Rayleigh quotient is off by
+//! about ε²(L/h)⁷ relative (1e-2 at 20,000 elements over a span). Products here are exact
+//! (fused multiply-add splits) and sums compensated (Knuth's TwoSum), and every element's
+//! stiffness acts on its own four DOFs, so a rigid-body motion produces no spurious force:
+//! the result is the residual as if computed in twice the working precision.
+
+use crate::fe::assembly::BridgeSystem;
+use crate::fe::element;
+use crate::model::mesh::Mesh;
+
+/// An element's stiffness matrix and its four equation numbers.
+type ElementStiffness = ([[f64; 4]; 4], [Option<usize>; 4]);
+
+/// `A = K + σ M` of one bridge, for exact residuals.
+#[derive(Debug, Clone)]
+pub struct ShiftedOperator<'a> {
+    sys: &'a BridgeSystem,
+    elements: Vec<ElementStiffness>,
+    springs: Vec<(usize, f64)>,
+    /// per element: N'' at both ends (1/m²) and EI h
+    curvature: Vec<([f64; 4], [f64; 4], f64)>,
+    sigma_m: Vec<f64>,
+    lo: Vec<f64>,
+}
+
+/// (hi, lo) += c · v, the product exact and the sum compensated.
+#[inline]
+fn exact_add(hi: &mut f64, lo: &mut f64, c: f64, v: f64) {
+    let p = c * v;
+    let pe = c.mul_add(v, -p);
+    let (s, se) = two_sum(*hi, p);
+    *hi = s;
+    *lo += pe + se;
+}
+
+/// s + e = a + b exactly (Knuth).
+#[inline]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+impl<'a> ShiftedOperator<'a> {
+    pub fn new(sys: &'a BridgeSystem, mesh: &Mesh, sigma: f64) -> ShiftedOperator<'a> {
+        let elements = (0..mesh.element_count())
+            .map(|e| {
+                (
+                    element::stiffness(mesh.sections[e].ei, mesh.element_length(e)),
+                    sys.dofs.element(e),
+                )
+            })
+            .collect();
+        let mut springs = Vec::new();
+        for &(node, s) in &mesh.supports {
+            for (k, spring) in s.springs().iter().enumerate() {
+                if let Some(d) = sys.dofs.node_dofs[node][k] {
+                    if *spring != 0.0 {
+                        springs.push((d, *spring));
+                    }
+                }
+            }
+        }
+        let curvature = (0..mesh.element_count())
+            .map(|e| {
+                let h = mesh.element_length(e);
+                (
+                    element::shape(0.0, h).ddn,
+                    element::shape(1.0, h).ddn,
+                    mesh.sections[e].ei * h,
+                )
+            })
+            .collect();
+        ShiftedOperator {
+            sys,
+            elements,
+            curvature,
+            springs,
+            sigma_m: sys.m.iter().map(|m| sigma * m).collect(),
+            lo: vec![0.0; sys.size()],
+        }
+    }
+
+    /// `out = b − A x`.
+    pub fn residual(&mut self, x: &[f64], b: &[f64], out: &mut [f64]) {
+        self.accumulate(x, Some(b), out);
+    }
+
+    /// `out = A x`.
+    pub fn apply(&mut self, x: &[f64], out: &mut [f64]) {
+        self.accumulate(x, None, out);
+    }
+
+    /// `xᵀ K x` as ∫ EI (w'')² dx plus the support springs, each element's end curvatures
+    /// κ = N''·u summed exactly (the four terms cancel to a part in (L/h)² for a smooth x).
+    /// Not `x · (K x)`: that is first-order sensitive to the rounding of Kₑ's entries 12EI/h³ …
+    /// (1.7e-8 relative at 20,000 elements), the curvatures only to that of N'' (ε L/h).
+    pub fn stiffness_form(&self, x: &[f64]) -> f64 {
+        let mut sum = 0.0;
+        for (e, (_, map)) in self.elements.iter().enumerate() {
+            let (b0, b1, ei_h) = self.curvature[e];
+            let (mut k0, mut l0, mut k1, mut l1) = (0.0, 0.0, 0.0, 0.0);
+            for (k, d) in map.iter().enumerate() {
+                if let Some(j) = *d {
+                    exact_add(&mut k0, &mut l0, b0[k], x[j]);
+                    exact_add(&mut k1, &mut l1, b1[k], x[j]);
+                }
+            }
+            let (k0, k1) = (k0 + l0, k1 + l1);
+            sum += ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0;
+        }
+        for &(d, s) in &self.springs {
+            sum += s * x[d] * x[d];
+        }
+        sum
+    }
+
+    fn accumulate(&mut self, x: &[f64], b: Option<&[f64]>, out: &mut [f64]) {
+        let sign = if b.is_some() { -1.0 } else { 1.0 };
+        match b {
+            Some(b) => out.copy_from_slice(b),
+            None => out.iter_mut().for_each(|v| *v = 0.0),
+        }
+        let lo = &mut self.lo;
+        lo.iter_mut().for_each(|v| *v = 0.0);
+        let mut add = |i: usize, c: f64, v: f64| exact_add(&mut out[i], &mut lo[i], sign * c, v);
+        for (ke, map) in &self.elements {
+            for (a, ra) in map.iter().enumerate() {
+                let Some(i) = *ra else { continue };
+                for (c, cb) in map.iter().enumerate() {
+                    if let Some(j) = *cb {
+                        add(i, ke[a][c], x[j]);
+                    }
+                }
+            }
+        }
+        for &(d, s) in &self.springs {
+            add(d, s, x[d]);
+        }
+        let sys = self.sys;
+        for i in 0..sys.size() {
+            for p in sys.col_ptr[i]..sys.col_ptr[i + 1] {
+                add(i, self.sigma_m[p], x[sys.row_idx[p]]);
+            }
+        }
+        for (o, l) in out.iter_mut().zip(lo.iter()) {
+            *o += *l;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::mesh::Section;
+    use crate::model::support::Support;
+
+    /// A rigid-body translation of a free beam: K x = 0 exactly (the assembled, rounded K gives
+    /// a residue of order ε·EI/h³ per node), and σ M x equals σ ρ h per interior deflection.
+    #[test]
+    fn a_rigid_motion_has_no_elastic_residual() {
+        let sec = Section {
+            ei: 207e9 * 0.174,
+            mass: 20_000.0,
+            damping: 0.0,
+        };
+        let mesh = Mesh::uniform(&[100.0], &[Support::Free, Support::Free], sec, 3000);
+        let sys = BridgeSystem::assemble(&mesh);
+        let n = sys.size();
+        let x: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 } else { 0.0 }).collect();
+        let mut op = ShiftedOperator::new(&sys, &mesh, 0.0);
+        let mut out = vec![0.0; n];
+        op.apply(&x, &mut out);
+        assert!(out.iter().all(|v| *v == 0.0), "{:?}", &out[..4]);
+        let mut plain = vec![0.0; n];
+        sys.matvec(&sys.k, &x, &mut plain);
+        assert!(
+            plain.iter().any(|v| *v != 0.0),
+            "the assembled K is exact too: the test shows nothing"
+        );
+        let sigma = 1e-3;
+        let mut op = ShiftedOperator::new(&sys, &mesh, sigma);
+        op.apply(&x, &mut out);
+        let h = 100.0 / 3000.0;
+        let want = sigma * sec.mass * h;
+        assert!((out[2] / want - 1.0).abs() < 1e-12, "{} vs {want}", out[2]);
+    }
+}

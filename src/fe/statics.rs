@@ -1,0 +1,289 @@
+//! Static solutions K x = f: consistent loads of point and distributed forces, and the solve.
+
+use crate::error::{Result, VbiError};
+use crate::fe::assembly::BridgeSystem;
+use crate::fe::element;
+use crate::fe::factor::SpdFactor;
+use crate::fe::recovery::{PointLoad, Recovery};
+use crate::model::mesh::Mesh;
+
+/// Add a point force `p` (N, upward positive) at `x` through the Hermite shape functions.
+/// Returns false (and adds nothing) when `x` is off the mesh.
+pub fn add_point_load(mesh: &Mesh, sys: &BridgeSystem, x: f64, p: f64, f: &mut [f64]) -> bool {
+    let Some(loc) = mesh.locate(x) else {
+        return false;
+    };
+    let sh = element::shape(loc.s, loc.h);
+    for (k, d) in sys.dofs.element(loc.element).iter().enumerate() {
+        if let Some(i) = d {
+            f[*i] += p * sh.n[k];
+        }
+    }
+    true
+}
+
+/// Consistent nodal loads of a uniform load `q` (N/m, upward positive) over the whole mesh.
+pub fn uniform_load(mesh: &Mesh, sys: &BridgeSystem, q: f64) -> Vec<f64> {
+    let mut f = vec![0.0; sys.size()];
+    for e in 0..mesh.element_count() {
+        let fe = element::uniform_load(q, mesh.element_length(e));
+        for (k, d) in sys.dofs.element(e).iter().enumerate() {
+            if let Some(i) = d {
+                f[*i] += fe[k];
+            }
+        }
+    }
+    f
+}
+
+/// Refinement stops when a correction is below this fraction of the solution.
+const REFINE_TOLERANCE: f64 = 1e-15;
+/// Largest first-solve error (the contraction of iterative refinement) vbi accepts: above it
+/// refinement converges too slowly, or not at all, to reach 1e-8 in a few iterations.
+pub const MAX_CONTRACTION: f64 = 0.2;
+
+/// K factorised once, with solves refined to the exact element equations.
+///
+/// A beam's stiffness matrix has a condition number of about 0.4 (L/h)⁴ (L a span, h an
+/// element), so one Cholesky solve in double precision loses that many digits: 2e-6 at 1,000
+/// elements on the seed's 100 m span, 9 % at 10,000 (measured; `validation/fine-meshes.md`).
+/// The factor's round-off acts like a fixed perturbation of K, so each iteration of
+/// refinement, u += K̃⁻¹(f − K u) with K u from `BridgeSystem::internal_force`, shrinks the error
+/// by that same factor (Higham 2002, §12.1). `contraction` is measured on the bridge itself:
+/// the first-solve error of unit loads at the span midpoints.
+pub struct StaticSolver<'a> {
+    mesh: &'a Mesh,
+    sys: &'a BridgeSystem,
+    factor: SpdFactor,
+    r: Vec<f64>,
+    kx: Vec<f64>,
+    /// relative error of one unrefined solve, the factor refinement shrinks the error by
+    pub contraction: f64,
+}
+
+impl<'a> StaticSolver<'a> {
+    pub fn new(mesh: &'a Mesh, sys: &'a BridgeSystem) -> Result<StaticSolver<'a>> {
+        if let Some(mode) = mesh.rigid_body_mode() {
+            return Err(VbiError::Numerical(format!(
+                "static solve: the supports leave a rigid-body mode free: {mode}"
+            )));
+        }
+        let factor = SpdFactor::new(sys, &sys.k).map_err(|e| {
+            // a fine enough mesh loses positive definiteness to round-off alone
+            let estimate = estimated_contraction(mesh);
+            if estimate > 0.1 * MAX_CONTRACTION {
+                VbiError::Numerical(conditioning_limit(mesh, estimate))
+            } else {
+                VbiError::Numerical(format!(
+                    "static solve: K is singular or indefinite {}",
+                    e.explain(mesh, sys)
+                ))
+            }
+        })?;
+        let n = sys.size();
+        let mut s = StaticSolver {
+            mesh,
+            sys,
+            factor,
+            r: vec![0.0; n],
+            kx: vec![0.0; n],
+            contraction: 0.0,
+        };
+        let mut f = vec![0.0; n];
+        for x in mesh.span_midpoints() {
+            add_point_load(mesh, sys, x, -1.0, &mut f);
+        }
+        let mut plain = f.clone();
+        s.factor.solve_in_place(&mut plain, 1);
+        let mut refined = plain.clone();
+        // the contraction is not known yet: refine as far as it goes
+        s.contraction = 0.5;
+        s.refine(&f, &mut refined, REFINE_TOLERANCE)?;
+        let norm = max_abs(&refined);
+        s.contraction = if norm > 0.0 {
+            plain
+                .iter()
+                .zip(&refined)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+                / norm
+        } else {
+            0.0
+        };
+        if s.contraction > MAX_CONTRACTION {
+            return Err(VbiError::Numerical(conditioning_limit(mesh, s.contraction)));
+        }
+        Ok(s)
+    }
+
+    /// Solve K u = f into `u`, refined until the correction is below 1e-15 of |u|.
+    pub fn solve(&mut self, f: &[f64], u: &mut [f64]) -> Result<()> {
+        u.copy_from_slice(f);
+        self.factor.solve_in_place(u, 1);
+        self.refine(f, u, REFINE_TOLERANCE).map(|_| ())
+    }
+
+    /// Refine `u` (a first solve, or a nearby solution as the starting guess) towards K u = f
+    /// until a correction is below `tol` of |u|. Returns the number of corrections made; fails
+    /// when refinement stalls above 1e-11.
+    pub fn refine(&mut self, f: &[f64], u: &mut [f64], tol: f64) -> Result<usize> {
+        // no load (e.g. the vehicle has left the bridge): the solution is exactly zero, and
+        // a relative test could only be met once the corrections underflowed
+        if f.iter().all(|&v| v == 0.0) {
+            u.iter_mut().for_each(|v| *v = 0.0);
+            return Ok(0);
+        }
+        let mut last = f64::INFINITY;
+        for k in 0..MAX_ITERATIONS {
+            self.sys.internal_force(self.mesh, u, &mut self.kx);
+            for i in 0..u.len() {
+                self.r[i] = f[i] - self.kx[i];
+            }
+            self.factor.solve_in_place(&mut self.r, 1);
+            for i in 0..u.len() {
+                u[i] += self.r[i];
+            }
+            let norm = max_abs(u);
+            let step = max_abs(&self.r);
+            if step <= tol * norm || step == 0.0 {
+                return Ok(k + 1);
+            }
+            if k >= 2 && step > 0.9 * last {
+                // stagnation at the round-off floor of the residual is convergence
+                if step <= 1e-11 * norm {
+                    return Ok(k + 1);
+                }
+                return Err(VbiError::Numerical(conditioning_limit(
+                    self.mesh,
+                    step / last,
+                )));
+            }
+            last = step;
+        }
+        Ok(MAX_ITERATIONS)
+    }
+}
+
+/// Refinement gives up after this many corrections (at the accepted contraction 0.2, 1e-16
+/// needs 23).
+const MAX_ITERATIONS: usize = 40;
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+/// The first-solve error the (L/h)⁴ law predicts for a mesh: 9.4e-18 (L/h)⁴ with L the longest
+/// span and h the shortest element, fitted to the seed span (0.094 measured at 10,000
+/// elements; the measured values scatter by a factor of about 2 either way).
+pub fn estimated_contraction(mesh: &Mesh) -> f64 {
+    let xs = mesh.support_positions();
+    let span = xs
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(0.0, f64::max)
+        .max(if xs.len() < 2 { mesh.length() } else { 0.0 });
+    let h = (0..mesh.element_count())
+        .map(|e| mesh.element_length(e))
+        .fold(f64::INFINITY, f64::min);
+    9.4e-18 * (span / h).powi(4)
+}
+
+/// Why a mesh is refused: its conditioning, and the element length that would be accepted.
+pub fn conditioning_limit(mesh: &Mesh, contraction: f64) -> String {
+    let h = (0..mesh.element_count())
+        .map(|e| mesh.element_length(e))
+        .fold(f64::INFINITY, f64::min);
+    // the round-off grows like (L/h)⁴: the element length at which it is MAX_CONTRACTION / 2
+    let h_ok = h * (contraction / (0.5 * MAX_CONTRACTION)).powf(0.25);
+    format!(
+        "the mesh is too fine for double precision: with elements of {h:.3e} m the stiffness \
+         matrix's condition number (about 0.4 (L/h)^4 for a span L) makes one solve {:.1}% \
+         wrong, beyond what iterative refinement can recover (limit {}%); use elements of at \
+         least {h_ok:.3e} m (fewer elements per span)",
+        100.0 * contraction,
+        100.0 * MAX_CONTRACTION
+    )
+}
+
+/// Solve K x = f to round-off of the exact element equations (`StaticSolver`); fails with a
+/// clear message when the supports leave a mechanism or the mesh is too fine.
+pub fn solve(mesh: &Mesh, sys: &BridgeSystem, f: &[f64]) -> Result<Vec<f64>> {
+    let mut s = StaticSolver::new(mesh, sys)?;
+    let mut x = vec![0.0; f.len()];
+    s.solve(f, &mut x)?;
+    Ok(x)
+}
+
+/// Deflection at `x` from the nodal solution (Hermite interpolation).
+pub fn deflection_at(mesh: &Mesh, sys: &BridgeSystem, u: &[f64], x: f64) -> Option<f64> {
+    let loc = mesh.locate(x)?;
+    let sh = element::shape(loc.s, loc.h);
+    let ue = sys.dofs.gather(loc.element, u);
+    Some(sh.n.iter().zip(ue).map(|(a, b)| a * b).sum())
+}
+
+/// Bending moment M = −EI w'' at `x` inside the element holding it.
+pub fn moment_at(mesh: &Mesh, sys: &BridgeSystem, u: &[f64], x: f64) -> Option<f64> {
+    let loc = mesh.locate(x)?;
+    let sh = element::shape(loc.s, loc.h);
+    let ue = sys.dofs.gather(loc.element, u);
+    let curv: f64 = sh.ddn.iter().zip(ue).map(|(a, b)| a * b).sum();
+    Some(-mesh.sections[loc.element].ei * curv)
+}
+
+/// The quasi-static maxima of a crossing: max |y| and max |M| over the nodes and over the axle
+/// positions of every time step, with only the static axle loads (the denominators of the
+/// dynamic amplification factors DAF = dynamic / static).
+pub fn crossing_maxima(
+    mesh: &Mesh,
+    sys: &BridgeSystem,
+    vehicle: &crate::model::vehicle::VehicleSystem,
+    params: &crate::fe::coupled::RunParams,
+) -> Result<(f64, f64)> {
+    let mut solver = StaticSolver::new(mesh, sys)?;
+    let t_exit = crate::fe::coupled::exit_time(params, mesh.length() + vehicle.length())?;
+    let steps = (t_exit / params.dt).ceil() as usize;
+    let mut f = vec![0.0; sys.size()];
+    // the previous instant's solution starts the refinement of the next (the loads move
+    // little in a step), so a few corrections per step reach the round-off floor
+    let n = sys.size();
+    let mut u = vec![0.0; n + 1];
+    let mut recovery = Recovery::new(mesh, sys);
+    let mut loads = Vec::with_capacity(vehicle.axles.len());
+    let (mut moment, mut shear) = (vec![0.0; mesh.nodes.len()], vec![0.0; mesh.nodes.len()]);
+    // the envelope points between nodes (spans of few elements), read by interpolation
+    let inner: Vec<f64> = mesh
+        .envelope_points(None)
+        .into_iter()
+        .filter(|x| !mesh.nodes.contains(x))
+        .collect();
+    let (mut ym, mut mm) = (0.0f64, 0.0f64);
+    for k in 0..=steps {
+        let t = k as f64 * params.dt;
+        f.iter_mut().for_each(|v| *v = 0.0);
+        loads.clear();
+        for ax in &vehicle.axles {
+            let x = params.axle_x(mesh, t, ax.offset);
+            if let Some(loc) = mesh.locate(x) {
+                add_point_load(mesh, sys, x, -ax.static_load, &mut f);
+                loads.push(PointLoad {
+                    element: loc.element,
+                    n: element::shape(loc.s, loc.h).n,
+                    force: -ax.static_load,
+                });
+            }
+        }
+        solver.refine(&f, &mut u[..n], 1e-13)?;
+        // nodal moments from element equilibrium (recovery.rs), deflections at the nodes
+        recovery.nodal(&u, None, &loads, &mut moment, &mut shear);
+        for d in &sys.dofs.node_dofs {
+            ym = ym.max(d[0].map_or(0.0, |i| u[i].abs()));
+        }
+        mm = moment.iter().fold(mm, |a, v| a.max(v.abs()));
+        for &x in &inner {
+            ym = ym.max(deflection_at(mesh, sys, &u, x).unwrap_or(0.0).abs());
+            mm = mm.max(moment_at(mesh, sys, &u, x).unwrap_or(0.0).abs());
+        }
+    }
+    Ok((ym, mm))
+}

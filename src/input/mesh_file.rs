@@ -1,0 +1,274 @@
+//! Explicit mesh files (`meshes/*.toml`): node positions, named sections assigned to x-ranges,
+//! supports at nodes. The format is documented in `meshes/README.md`.
+
+use crate::error::{Result, VbiError};
+use crate::input::case::{key_line, parse_toml, SupportSpec};
+use crate::model::mesh::{Mesh, Section};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshFile {
+    #[allow(dead_code)]
+    title: Option<String>,
+    /// node positions, m, strictly increasing
+    nodes: Vec<f64>,
+    sections: BTreeMap<String, SectionSpec>,
+    segments: Vec<Segment>,
+    supports: Vec<SupportAt>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SectionSpec {
+    #[serde(rename = "E")]
+    e: f64,
+    #[serde(rename = "I")]
+    i: f64,
+    mass_per_length: f64,
+    #[serde(default)]
+    damping_per_length: f64,
+}
+
+/// Elements whose midpoints lie in [from, to] (m) get `section`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Segment {
+    from: f64,
+    to: f64,
+    section: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SupportAt {
+    /// position, m; must be a node
+    x: f64,
+    condition: SupportSpec,
+}
+
+/// Read a mesh file.
+pub fn load(path: &Path) -> Result<Mesh> {
+    let text = crate::input::case::read_input(path, "mesh file")?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Parse mesh-file text; `file` names it in messages.
+pub fn parse(text: &str, file: &str) -> Result<Mesh> {
+    let f: MeshFile = parse_toml(text, file)?;
+    let err = |key: &str, msg: String| VbiError::Input {
+        file: file.to_string(),
+        line: key_line(text, key),
+        key: key.to_string(),
+        message: msg,
+    };
+    if f.nodes.len() < 2 {
+        return Err(err(
+            "nodes",
+            "expected at least two node positions in m".into(),
+        ));
+    }
+    for (k, w) in f.nodes.windows(2).enumerate() {
+        if !(w[0].is_finite() && w[1].is_finite() && w[1] > w[0]) {
+            return Err(err(
+                &format!("nodes[{}]", k + 1),
+                format!(
+                    "nodes {k} and {} at {} m and {} m: positions must be finite and strictly increasing (no zero-length or overlapping elements)",
+                    k + 1,
+                    w[0],
+                    w[1]
+                ),
+            ));
+        }
+    }
+    if f.nodes.len() - 1 > crate::input::case::MAX_ELEMENTS {
+        return Err(err(
+            "nodes",
+            format!(
+                "{} elements: more than {} in all",
+                f.nodes.len() - 1,
+                crate::input::case::MAX_ELEMENTS
+            ),
+        ));
+    }
+    let mut sections = BTreeMap::new();
+    for (name, s) in &f.sections {
+        let key = format!("sections.{name}");
+        for (k, v, unit) in [
+            ("E", s.e, "Pa"),
+            ("I", s.i, "m^4"),
+            ("mass_per_length", s.mass_per_length, "kg/m"),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(
+                    &format!("{key}.{k}"),
+                    format!("= {v}: expected a positive finite number in {unit}"),
+                ));
+            }
+        }
+        if let Some(msg) = crate::input::case::ei_out_of_range(s.e * s.i) {
+            let k = if (s.e / 2e11).log10().abs() >= (s.i / 0.1).log10().abs() {
+                "E"
+            } else {
+                "I"
+            };
+            return Err(err(
+                &format!("{key}.{k}"),
+                format!("E = {:e} Pa, I = {:e} m^4: {msg}", s.e, s.i),
+            ));
+        }
+        if let Some(msg) = crate::input::case::mass_out_of_range(s.mass_per_length) {
+            return Err(err(&format!("{key}.mass_per_length"), msg));
+        }
+        if !(s.damping_per_length.is_finite() && s.damping_per_length >= 0.0) {
+            return Err(err(
+                &format!("{key}.damping_per_length"),
+                format!(
+                    "= {}: expected a finite number >= 0 in N s/m^2",
+                    s.damping_per_length
+                ),
+            ));
+        }
+        sections.insert(
+            name.clone(),
+            Section {
+                ei: s.e * s.i,
+                mass: s.mass_per_length,
+                damping: s.damping_per_length,
+            },
+        );
+    }
+    let n_el = f.nodes.len() - 1;
+    let mut assigned: Vec<Option<Section>> = vec![None; n_el];
+    for (k, seg) in f.segments.iter().enumerate() {
+        let sec = *sections.get(&seg.section).ok_or_else(|| {
+            err(
+                "segments",
+                format!(
+                    "segment {} names section \"{}\", which is not defined under [sections]",
+                    k + 1,
+                    seg.section
+                ),
+            )
+        })?;
+        for (e, slot) in assigned.iter_mut().enumerate() {
+            let mid = 0.5 * (f.nodes[e] + f.nodes[e + 1]);
+            if mid >= seg.from && mid <= seg.to {
+                if slot.is_some() {
+                    return Err(err(
+                        "segments",
+                        format!(
+                            "element {e} (midpoint {mid} m) is covered by more than one segment"
+                        ),
+                    ));
+                }
+                *slot = Some(sec);
+            }
+        }
+    }
+    let sections: Vec<Section> = assigned
+        .iter()
+        .enumerate()
+        .map(|(e, s)| {
+            s.ok_or_else(|| {
+                err(
+                    "segments",
+                    format!(
+                        "element {e} ({} m to {} m) is covered by no segment",
+                        f.nodes[e],
+                        f.nodes[e + 1]
+                    ),
+                )
+            })
+        })
+        .collect::<Result<_>>()?;
+    let length = f.nodes[n_el] - f.nodes[0];
+    let mut supports = Vec::new();
+    for s in &f.supports {
+        let node = f
+            .nodes
+            .iter()
+            .position(|&x| (x - s.x).abs() <= 1e-9 * length)
+            .ok_or_else(|| {
+                err(
+                    "supports",
+                    format!(
+                        "support at x = {} m is not at a node: add a node there",
+                        s.x
+                    ),
+                )
+            })?;
+        if supports.iter().any(|&(n, _)| n == node) {
+            return Err(err("supports", format!("two supports at x = {} m", s.x)));
+        }
+        supports.push((node, s.condition.0));
+    }
+    supports.sort_by_key(|&(n, _)| n);
+    if supports.is_empty() {
+        return Err(err("supports", "expected at least one support".into()));
+    }
+    Ok(Mesh {
+        nodes: f.nodes,
+        sections,
+        supports,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::support::Support;
+
+    const TEXT: &str = r#"
+nodes = [0.0, 1.0, 2.0, 3.0]
+[sections.a]
+E = 2.0
+I = 3.0
+mass_per_length = 4.0
+[sections.b]
+E = 1.0
+I = 1.0
+mass_per_length = 1.0
+damping_per_length = 0.5
+[[segments]]
+from = 0.0
+to = 1.0
+section = "a"
+[[segments]]
+from = 1.0
+to = 3.0
+section = "b"
+[[supports]]
+x = 0.0
+condition = "fixed"
+[[supports]]
+x = 3.0
+condition = { vertical = 5.0, rotational = 0.0 }
+"#;
+
+    #[test]
+    fn reads_sections_and_supports() {
+        let m = parse(TEXT, "m.toml").unwrap();
+        assert_eq!(m.sections[0].ei, 6.0);
+        assert_eq!(m.sections[1].damping, 0.5);
+        assert_eq!(m.supports[0], (0, Support::Fixed));
+        assert_eq!(m.supports[1].0, 3);
+    }
+
+    #[test]
+    fn rejects_bad_meshes() {
+        let bad = [
+            TEXT.replace("[0.0, 1.0, 2.0, 3.0]", "[0.0, 1.0, 1.0, 3.0]"),
+            TEXT.replace("to = 1.0", "to = 0.2"),
+            TEXT.replace("x = 3.0", "x = 2.5"),
+            TEXT.replace("section = \"b\"", "section = \"c\""),
+            TEXT.replace("E = 1.0", "E = -1.0"),
+        ];
+        for t in bad {
+            let e = parse(&t, "m.toml").unwrap_err();
+            assert_eq!(e.exit_code(), 2, "{e}");
+        }
+    }
+}

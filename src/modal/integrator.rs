@@ -1,0 +1,412 @@
+//! The seed's own method (Esmailzadeh & Jalili 2003, §3.2, eqs. 5–24): y(x, t) = Σᵢ φᵢ(x) qᵢ(t)
+//! with n assumed modes, coupled to the vehicle DOFs, integrated by Dormand–Prince 5(4) (not
+//! Newmark) stepping exactly onto the contact stages t₁, t₂, t₃ of eq. 21.
+//!
+//! Derived from the energies rather than the printed matrices: with ∫φᵢφⱼ dx = δᵢⱼ, eqs. (5), (9)
+//! give Nᵢ = ρ, (6), (9) Sᵢ = EI βᵢ⁴ and (11) the bridge damping c on every mode. The tyre terms of
+//! (6) and (11) are k_t[y_t − w(ξ)]² and c_t[ẏ_t − ẇ(ξ)]², with w = Σₖ φₖ(ξ)qₖ + r and
+//! ẇ = Σₖ φₖ(ξ)q̇ₖ + v Σₖ φₖ'(ξ)qₖ + v r' (eqs. 2–3), so the bridge rows couple all modes through
+//! φᵢ(ξ)φₖ(ξ) (the printed S and Ψ keep only φᵢ², a typo) and the tyre damper acts on a velocity
+//! (eq. 18 prints a displacement there). The weights f_g1, f_g2 of eq. (10) load mode i through
+//! φᵢ(ξ) (eq. 13); a rigid mass adds m φᵢφₖ to the mass matrix and its convective terms (eq. 4).
+
+use crate::error::{Result, VbiError};
+use crate::fe::coupled::{exit_time, ContactLoss, RunParams, RunResult};
+use crate::modal::dopri::{Dopri, DopriParams};
+use crate::modal::eigenfunctions::{ModeFamily, ModeShape};
+use crate::model::mesh::Mesh;
+use crate::model::road::Road;
+use crate::model::support::Support;
+use crate::model::vehicle::{Contact, VehicleSystem};
+use nalgebra::DMatrix;
+use std::f64::consts::PI;
+
+/// The assumed modes of a uniform single span.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalBasis {
+    pub modes: usize,
+    pub length: f64,
+    pub x0: f64,
+    pub ei: f64,
+    pub rho: f64,
+    pub c: f64,
+    kind: BasisKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum BasisKind {
+    /// φᵢ = √(2/L) sin(iπx/L), seed eq. (24)
+    Sine,
+    /// exact clamped-family eigenfunctions (`eigenfunctions.rs`); `mirrored` when the clamped
+    /// end is on the right, φ(x) = φ̃(L − x)
+    Exact {
+        shapes: Vec<ModeShape>,
+        mirrored: bool,
+    },
+}
+
+impl ModalBasis {
+    /// The basis for a mesh: a uniform single span with classical ends.
+    pub fn for_mesh(mesh: &Mesh, modes: usize) -> Result<ModalBasis> {
+        let fail = |why: &str| {
+            Err(VbiError::Usage(format!(
+                "the modal method needs {why}; use --method fe for this bridge"
+            )))
+        };
+        if modes == 0 {
+            return Err(VbiError::Usage("--modes must be at least 1".into()));
+        }
+        if !mesh.is_uniform() {
+            return fail("a uniform section");
+        }
+        if mesh.supports.len() != 2
+            || mesh.supports[0].0 != 0
+            || mesh.supports[1].0 != mesh.nodes.len() - 1
+        {
+            return fail("a single span with supports only at its two ends");
+        }
+        use Support::*;
+        let exact = |family: ModeFamily, mirrored: bool| BasisKind::Exact {
+            shapes: (1..=modes)
+                .map(|i| ModeShape::new(family, i, mesh.length()))
+                .collect(),
+            mirrored,
+        };
+        let kind = match (mesh.supports[0].1, mesh.supports[1].1) {
+            (Pinned, Pinned) => BasisKind::Sine,
+            (Fixed, Fixed) => exact(ModeFamily::FixedFixed, false),
+            (Fixed, Free) => exact(ModeFamily::FixedFree, false),
+            (Free, Fixed) => exact(ModeFamily::FixedFree, true),
+            (Fixed, Pinned) => exact(ModeFamily::FixedPinned, false),
+            (Pinned, Fixed) => exact(ModeFamily::FixedPinned, true),
+            (a, b) => return fail(&format!("ends among pinned–pinned, fixed–fixed, fixed–free and fixed–pinned (got {a}–{b}: rigid-body or elastic supports)")),
+        };
+        let s = mesh.sections[0];
+        Ok(ModalBasis {
+            modes,
+            length: mesh.length(),
+            x0: mesh.start(),
+            ei: s.ei,
+            rho: s.mass,
+            c: s.damping,
+            kind,
+        })
+    }
+
+    /// ω² of mode i (1-based) = Sᵢ/Nᵢ = EI βᵢ⁴/ρ.
+    pub fn omega2(&self, i: usize) -> f64 {
+        let b = self.beta(i);
+        self.ei * b.powi(4) / self.rho
+    }
+
+    fn beta(&self, i: usize) -> f64 {
+        match &self.kind {
+            BasisKind::Sine => i as f64 * PI / self.length,
+            BasisKind::Exact { shapes, .. } => shapes[i - 1].beta(),
+        }
+    }
+
+    /// [φ, φ', φ'', φ'''] of mode i at global x on the span.
+    pub fn shape(&self, i: usize, x: f64) -> [f64; 4] {
+        let xl = x - self.x0;
+        match &self.kind {
+            BasisKind::Sine => {
+                let a = (2.0 / self.length).sqrt();
+                let k = self.beta(i);
+                let (s, c) = (k * xl).sin_cos();
+                [a * s, a * k * c, -a * k * k * s, -a * k * k * k * c]
+            }
+            BasisKind::Exact {
+                shapes,
+                mirrored: false,
+            } => shapes[i - 1].derivatives(xl),
+            BasisKind::Exact {
+                shapes,
+                mirrored: true,
+            } => {
+                let [p, d1, d2, d3] = shapes[i - 1].derivatives(self.length - xl);
+                [p, -d1, d2, -d3]
+            }
+        }
+    }
+}
+
+/// Run one crossing with the modal method; the result has the same layout as the FE one, with
+/// the field sampled at the mesh nodes.
+pub fn simulate_modal(
+    mesh: &Mesh,
+    basis: &ModalBasis,
+    vehicle: &VehicleSystem,
+    road: &Road,
+    params: &RunParams,
+    dopri: DopriParams,
+) -> Result<RunResult> {
+    params.validate()?;
+    let n = basis.modes;
+    let nv = vehicle.dofs();
+    let na = vehicle.axles.len();
+    let len = basis.length;
+    let x0 = basis.x0;
+    crate::model::run_params::check_resolution(params, len)?;
+    let t_exit = exit_time(params, len + vehicle.length())?;
+    let steps = ((t_exit + params.after_exit) / params.dt - 1e-9)
+        .ceil()
+        .max(1.0) as usize;
+    let mv_inv = if nv > 0 {
+        vehicle
+            .mass
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| VbiError::Numerical("singular vehicle mass matrix".into()))?
+    } else {
+        DMatrix::zeros(0, 0)
+    };
+    let omega2: Vec<f64> = (1..=n).map(|i| basis.omega2(i)).collect();
+    // axle positions, velocity and acceleration along +x (signed by the direction)
+    let axle_x = |t: f64, offset: f64| {
+        params
+            .direction
+            .position(x0, x0 + len, params.travelled(t), offset)
+    };
+    let conv = params.convective;
+    let on_deck = |x: f64| x >= x0 && x <= x0 + len;
+
+    // per-evaluation scratch
+    let mut phi = vec![[0.0f64; 4]; n * na];
+    let mut fq = vec![0.0; n];
+    let mut fv = vec![0.0; nv];
+    let mut mq = DMatrix::<f64>::zeros(n, n);
+    let mut rhs = |t: f64, x: &[f64], dx: &mut [f64]| {
+        let (q, rest) = x.split_at(n);
+        let (z, rest) = rest.split_at(nv);
+        let (qd, zd) = rest.split_at(n);
+        let v = params.velocity_x(t);
+        let acc = params.acceleration_x();
+        for i in 0..n {
+            // N q̈ + c q̇ + S q: per unit ρ after the division below
+            fq[i] = -basis.c * qd[i] - basis.rho * omega2[i] * q[i];
+        }
+        for i in 0..nv {
+            fv[i] = -(0..nv)
+                .map(|j| vehicle.stiffness[(i, j)] * z[j] + vehicle.damping[(i, j)] * zd[j])
+                .sum::<f64>();
+        }
+        let mut rigid = false;
+        for (a, ax) in vehicle.axles.iter().enumerate() {
+            let xa = axle_x(t, ax.offset);
+            if !on_deck(xa) {
+                continue;
+            }
+            let ph = &mut phi[a * n..(a + 1) * n];
+            for (k, p) in ph.iter_mut().enumerate() {
+                *p = basis.shape(k + 1, xa);
+            }
+            let [r, r1, r2] = road.at(xa - x0, len);
+            let cv = if conv { v } else { 0.0 };
+            let w: f64 = ph.iter().zip(q).map(|(p, qk)| p[0] * qk).sum::<f64>() + r;
+            let wd: f64 = ph.iter().zip(qd).map(|(p, qk)| p[0] * qk).sum::<f64>()
+                + cv * ph.iter().zip(q).map(|(p, qk)| p[1] * qk).sum::<f64>()
+                + v * r1;
+            let p_load = match ax.contact {
+                Contact::Force => -ax.static_load,
+                Contact::Tyre {
+                    dof,
+                    stiffness,
+                    damping,
+                } => {
+                    let f = stiffness * (w - z[dof]) + damping * (wd - zd[dof]);
+                    fv[dof] += stiffness * w + damping * wd;
+                    -(ax.static_load + f)
+                }
+                Contact::Rigid { mass } => {
+                    rigid = true;
+                    let ca = if conv { acc } else { 0.0 };
+                    // the q̈ part m Σ φₖ q̈ₖ goes into the mass matrix below
+                    let known = 2.0 * cv * ph.iter().zip(qd).map(|(p, qk)| p[1] * qk).sum::<f64>()
+                        + ph.iter()
+                            .zip(q)
+                            .map(|(p, qk)| (cv * cv * p[2] + ca * p[1]) * qk)
+                            .sum::<f64>()
+                        + v * v * r2
+                        + acc * r1;
+                    -(ax.static_load + mass * known)
+                }
+            };
+            for i in 0..n {
+                fq[i] += ph[i][0] * p_load;
+            }
+        }
+        dx[..n + nv].copy_from_slice(&x[n + nv..]);
+        if rigid {
+            mq.fill(0.0);
+            for i in 0..n {
+                mq[(i, i)] = basis.rho;
+            }
+            for (a, ax) in vehicle.axles.iter().enumerate() {
+                if let Contact::Rigid { mass } = ax.contact {
+                    if on_deck(axle_x(t, ax.offset)) {
+                        let ph = &phi[a * n..(a + 1) * n];
+                        for i in 0..n {
+                            for k in 0..n {
+                                mq[(i, k)] += mass * ph[i][0] * ph[k][0];
+                            }
+                        }
+                    }
+                }
+            }
+            let sol = mq
+                .clone()
+                .cholesky()
+                .map(|c| c.solve(&nalgebra::DVector::from_column_slice(&fq)));
+            match sol {
+                Some(s) => dx[n + nv..2 * n + nv].copy_from_slice(s.as_slice()),
+                None => dx[n + nv..2 * n + nv]
+                    .iter_mut()
+                    .for_each(|v| *v = f64::NAN),
+            }
+        } else {
+            for i in 0..n {
+                dx[n + nv + i] = fq[i] / basis.rho;
+            }
+        }
+        for i in 0..nv {
+            dx[2 * n + nv + i] = (0..nv).map(|j| mv_inv[(i, j)] * fv[j]).sum();
+        }
+    };
+
+    // breakpoints: each axle entering and leaving the deck (the D stages of eq. 21)
+    let mut breaks: Vec<f64> = Vec::new();
+    for ax in &vehicle.axles {
+        for d in [ax.offset, ax.offset + len] {
+            let t = exit_time(params, d).unwrap_or(f64::INFINITY);
+            if t > 0.0 && t.is_finite() {
+                breaks.push(t);
+            }
+        }
+    }
+    breaks.sort_by(f64::total_cmp);
+
+    // grid and probes
+    let nodes = mesh.envelope_points(params.envelope_spacing);
+    let grid: Vec<Vec<[f64; 4]>> = nodes
+        .iter()
+        .map(|&x| (1..=n).map(|i| basis.shape(i, x)).collect())
+        .collect();
+    let probe_tab: Vec<Vec<[f64; 4]>> = params
+        .probes
+        .iter()
+        .map(|&x| (1..=n).map(|i| basis.shape(i, x)).collect())
+        .collect();
+    let np = params.probes.len();
+    let mut res = RunResult::empty(params, vehicle, &nodes, steps, 0, t_exit);
+    let mut field_w = vec![0.0; nodes.len()];
+    let mut field_m = vec![0.0; nodes.len()];
+    let mut field_v = vec![0.0; nodes.len()];
+    let dim = 2 * (n + nv);
+    let mut x = vec![0.0; dim];
+    let mut dx = vec![0.0; dim];
+    let mut integ = Dopri::new(dim, dopri);
+    let ei = basis.ei;
+    let mut t = 0.0;
+    let mut bi = 0;
+    rhs(0.0, &x, &mut dx);
+    for step in 0..=steps {
+        crate::progress::step(step);
+        let t_out = step as f64 * params.dt;
+        while bi < breaks.len() && breaks[bi] < t_out - 1e-12 {
+            integ.advance(&mut rhs, t, breaks[bi], &mut x)?;
+            t = breaks[bi];
+            integ.reset();
+            bi += 1;
+        }
+        if t_out > t {
+            integ.advance(&mut rhs, t, t_out, &mut x)?;
+            t = t_out;
+        }
+        if step > 0 {
+            dx.copy_from_slice(integ.last_derivative());
+        }
+        let (q, rest) = x.split_at(n);
+        let (z, rest) = rest.split_at(nv);
+        let (qd, zd) = rest.split_at(n);
+        let qdd = &dx[n + nv..2 * n + nv];
+        res.times.push(t);
+        res.x_front.push(axle_x(t, 0.0));
+        for k in 0..np {
+            let tab = &probe_tab[k];
+            let dot = |c: usize, v: &[f64]| tab.iter().zip(v).map(|(p, qk)| p[c] * qk).sum::<f64>();
+            res.probe_deflection[k].push(dot(0, q));
+            res.probe_velocity[k].push(dot(0, qd));
+            res.probe_acceleration[k].push(dot(0, qdd));
+            res.probe_moment[k].push(-ei * dot(2, q));
+            res.probe_shear[k].push(-ei * dot(3, q));
+        }
+        for (k, zk) in z.iter().enumerate() {
+            res.vehicle[k].push(*zk);
+            res.vehicle_velocity[k].push(zd[k]);
+            // z̈ from the state's derivative (the ODE's right-hand side at this instant)
+            res.vehicle_acceleration[k].push(dx[2 * n + nv + k]);
+        }
+        let (v, acc) = (params.velocity_x(t), params.acceleration_x());
+        let cv = if conv { v } else { 0.0 };
+        for (a, ax) in vehicle.axles.iter().enumerate() {
+            let xa = axle_x(t, ax.offset);
+            let on = on_deck(xa) && t > 0.0;
+            let [r, r1, r2] = if on { road.at(xa - x0, len) } else { [0.0; 3] };
+            let shapes: Vec<[f64; 4]> = if on {
+                (1..=n).map(|i| basis.shape(i, xa)).collect()
+            } else {
+                vec![[0.0; 4]; n]
+            };
+            let dot =
+                |c: usize, vv: &[f64]| shapes.iter().zip(vv).map(|(p, qk)| p[c] * qk).sum::<f64>();
+            let f = ax.static_load
+                + match ax.contact {
+                    Contact::Force => 0.0,
+                    Contact::Tyre {
+                        dof,
+                        stiffness,
+                        damping,
+                    } => {
+                        stiffness * (dot(0, q) + r - z[dof])
+                            + damping
+                                * (dot(0, qd) + cv * dot(1, q) + if on { v * r1 } else { 0.0 }
+                                    - zd[dof])
+                    }
+                    Contact::Rigid { mass } if on => {
+                        let ca = if conv { acc } else { 0.0 };
+                        mass * (dot(0, qdd)
+                            + 2.0 * cv * dot(1, qd)
+                            + cv * cv * dot(2, q)
+                            + ca * dot(1, q)
+                            + v * v * r2
+                            + acc * r1)
+                    }
+                    Contact::Rigid { .. } => 0.0,
+                };
+            res.contact_force[a].push(f);
+            if f < 0.0 && res.contact_loss.is_none() {
+                res.contact_loss = Some(ContactLoss { axle: a, t, x: xa });
+            }
+        }
+        for (i, tab) in grid.iter().enumerate() {
+            field_w[i] = tab.iter().zip(q).map(|(p, qk)| p[0] * qk).sum();
+            field_m[i] = -ei * tab.iter().zip(q).map(|(p, qk)| p[2] * qk).sum::<f64>();
+            field_v[i] = -ei * tab.iter().zip(q).map(|(p, qk)| p[3] * qk).sum::<f64>();
+        }
+        let snapshot = params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every);
+        res.record_fields(t, &field_w, &field_m, &field_v, snapshot)
+            .map_err(|i| {
+                let what = match q.iter().position(|v| !v.is_finite()) {
+                    Some(k) => format!("the amplitude of mode {}", k + 1),
+                    None => res
+                        .nonfinite_vehicle_dof(z)
+                        .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i])),
+                };
+                VbiError::Numerical(format!(
+                    "modal state became non-finite at step {step} (t = {t:.6} s), first at {what}"
+                ))
+            })?;
+    }
+    Ok(res)
+}

@@ -1,0 +1,5 @@
+//! The seed's modal (Galerkin) method: eigenfunction basis and its integrators.
+
+pub mod dopri;
+pub mod eigenfunctions;
+pub mod integrator;

@@ -1,0 +1,247 @@
+//! Nodes, elements, sections and supports of a 1-D bridge mesh; the uniform generator; point location.
+
+use crate::model::support::Support;
+
+/// Section properties of one element (constant over it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Section {
+    /// flexural rigidity EI, N m²
+    pub ei: f64,
+    /// mass per length ρ, kg/m
+    pub mass: f64,
+    /// viscous damping per length c, N s/m² (seed eq. 11)
+    pub damping: f64,
+}
+
+/// A mesh of 2-node beam elements: element `e` joins nodes `e` and `e + 1`, nodes increase in x.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    /// node positions, m, strictly increasing
+    pub nodes: Vec<f64>,
+    /// one section per element
+    pub sections: Vec<Section>,
+    /// supports as (node index, condition), sorted by node
+    pub supports: Vec<(usize, Support)>,
+}
+
+/// Where a point falls on the mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Location {
+    pub element: usize,
+    /// local coordinate s ∈ [0, 1]
+    pub s: f64,
+    /// element length, m
+    pub h: f64,
+}
+
+impl Mesh {
+    /// A uniform mesh over consecutive spans with `per_span` elements each and a support at
+    /// every span end.
+    pub fn uniform(spans: &[f64], supports: &[Support], section: Section, per_span: usize) -> Mesh {
+        let mut nodes = vec![0.0];
+        let mut sup = vec![(0, supports[0])];
+        let mut x0 = 0.0;
+        for (k, &l) in spans.iter().enumerate() {
+            for j in 1..=per_span {
+                // Positions from the span start so round-off does not drift across spans.
+                nodes.push(x0 + l * j as f64 / per_span as f64);
+            }
+            x0 += l;
+            *nodes.last_mut().unwrap() = x0;
+            sup.push((nodes.len() - 1, supports[k + 1]));
+        }
+        let sections = vec![section; nodes.len() - 1];
+        Mesh {
+            nodes,
+            sections,
+            supports: sup,
+        }
+    }
+
+    pub fn element_count(&self) -> usize {
+        self.sections.len()
+    }
+
+    pub fn length(&self) -> f64 {
+        self.nodes[self.nodes.len() - 1] - self.nodes[0]
+    }
+
+    pub fn start(&self) -> f64 {
+        self.nodes[0]
+    }
+
+    pub fn end(&self) -> f64 {
+        self.nodes[self.nodes.len() - 1]
+    }
+
+    pub fn element_length(&self, e: usize) -> f64 {
+        self.nodes[e + 1] - self.nodes[e]
+    }
+
+    /// The element holding `x` and the local coordinate there; `None` off the bridge.
+    /// A point on an interior node belongs to the element on its right.
+    pub fn locate(&self, x: f64) -> Option<Location> {
+        let n = self.nodes.len();
+        if !(x >= self.nodes[0] && x <= self.nodes[n - 1]) {
+            return None;
+        }
+        let right = self.nodes.partition_point(|&xn| xn <= x);
+        let element = right.saturating_sub(1).min(n - 2);
+        let h = self.element_length(element);
+        let s = ((x - self.nodes[element]) / h).clamp(0.0, 1.0);
+        Some(Location { element, s, h })
+    }
+
+    /// Positions of the supports, m.
+    pub fn support_positions(&self) -> Vec<f64> {
+        self.supports.iter().map(|&(n, _)| self.nodes[n]).collect()
+    }
+
+    /// Where envelopes are recorded: an even grid `spacing` apart when given (for comparing
+    /// meshes at the same x), otherwise the nodes plus, in elements longer than an eighth of
+    /// the shortest span, enough interior points that no gap exceeds it. A span of one
+    /// element has only supports for nodes, where the deflection is zero by definition.
+    pub fn envelope_points(&self, spacing: Option<f64>) -> Vec<f64> {
+        if let Some(dx) = spacing.filter(|d| *d > 0.0) {
+            let k = (self.length() / dx).round().max(1.0) as usize;
+            return (0..=k)
+                .map(|i| self.start() + self.length() * i as f64 / k as f64)
+                .collect();
+        }
+        let xs = self.support_positions();
+        let shortest = xs
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|l| *l > 0.0)
+            .fold(self.length(), f64::min);
+        let gap = shortest / 8.0;
+        let mut points = vec![self.nodes[0]];
+        for e in 0..self.element_count() {
+            let (a, h) = (self.nodes[e], self.element_length(e));
+            let k = (h / gap * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+            points.extend((1..k).map(|i| a + h * i as f64 / k as f64));
+            points.push(self.nodes[e + 1]);
+        }
+        points
+    }
+
+    /// The middle of every span between consecutive supports (the default probes).
+    pub fn span_midpoints(&self) -> Vec<f64> {
+        let xs = self.support_positions();
+        xs.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect()
+    }
+
+    /// The rigid-body motion w = a + b x the supports leave free, if any, described in words.
+    /// The beam is continuous, so each support restrains rows of [a, b]: a vertical restraint at
+    /// xᵢ gives [1, xᵢ], a rotational one [0, 1]; rigid motion is prevented iff the rank is 2.
+    pub fn rigid_body_mode(&self) -> Option<String> {
+        let mut rows: Vec<[f64; 2]> = Vec::new();
+        for &(node, s) in &self.supports {
+            let c = s.constrains();
+            let k = s.springs();
+            let x = self.nodes[node] - self.nodes[0];
+            if c[0] || k[0] > 0.0 {
+                rows.push([1.0, x / self.length()]);
+            }
+            if c[1] || k[1] > 0.0 {
+                rows.push([0.0, 1.0]);
+            }
+        }
+        let independent = rows.iter().any(|r| {
+            rows.iter()
+                .any(|q| (r[0] * q[1] - r[1] * q[0]).abs() > 1e-12)
+        });
+        if independent {
+            return None;
+        }
+        Some(match rows.first() {
+            None => {
+                "vertical translation and rotation (no support restrains the bridge)".to_string()
+            }
+            Some(r) if r[0] == 0.0 => {
+                "vertical translation (only rotations are restrained)".to_string()
+            }
+            Some(r) => format!(
+                "rotation about the single vertical restraint at x = {} m",
+                self.nodes[0] + r[1] * self.length()
+            ),
+        })
+    }
+
+    /// Whether every element has the same section.
+    pub fn is_uniform(&self) -> bool {
+        self.sections.iter().all(|s| *s == self.sections[0])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sec() -> Section {
+        Section {
+            ei: 1.0,
+            mass: 1.0,
+            damping: 0.0,
+        }
+    }
+
+    #[test]
+    fn uniform_mesh_puts_nodes_on_supports() {
+        let m = Mesh::uniform(
+            &[30.0, 40.0],
+            &[Support::Pinned, Support::Pinned, Support::Fixed],
+            sec(),
+            4,
+        );
+        assert_eq!(m.nodes.len(), 9);
+        assert_eq!(m.supports[1], (4, Support::Pinned));
+        assert_eq!(m.nodes[4], 30.0);
+        assert_eq!(m.nodes[8], 70.0);
+        assert_eq!(m.span_midpoints(), vec![15.0, 50.0]);
+    }
+
+    #[test]
+    fn locate_finds_element_and_local_coordinate() {
+        let m = Mesh::uniform(&[10.0], &[Support::Pinned, Support::Pinned], sec(), 10);
+        let l = m.locate(3.25).unwrap();
+        assert_eq!(l.element, 3);
+        assert!((l.s - 0.25).abs() < 1e-12);
+        assert_eq!(m.locate(0.0).unwrap().element, 0);
+        let end = m.locate(10.0).unwrap();
+        assert_eq!((end.element, end.s), (9, 1.0));
+        assert_eq!(m.locate(4.0).unwrap().element, 4);
+        assert!(m.locate(-1e-9).is_none());
+        assert!(m.locate(10.000001).is_none());
+        assert!(m.locate(f64::NAN).is_none());
+    }
+
+    #[test]
+    fn rigid_body_modes_are_named() {
+        let m = |a, b| Mesh::uniform(&[10.0], &[a, b], sec(), 2);
+        use Support::*;
+        assert!(m(Pinned, Pinned).rigid_body_mode().is_none());
+        assert!(m(Fixed, Free).rigid_body_mode().is_none());
+        assert!(m(Free, Free)
+            .rigid_body_mode()
+            .unwrap()
+            .contains("translation and rotation"));
+        assert!(m(Pinned, Free)
+            .rigid_body_mode()
+            .unwrap()
+            .contains("x = 0 m"));
+        let rot = Elastic {
+            vertical: 0.0,
+            rotational: 5.0,
+        };
+        assert!(m(rot, Free)
+            .rigid_body_mode()
+            .unwrap()
+            .contains("vertical translation"));
+        let springs = Elastic {
+            vertical: 5.0,
+            rotational: 0.0,
+        };
+        assert!(m(springs, springs).rigid_body_mode().is_none());
+    }
+}

@@ -1,0 +1,9 @@
+//! The physics being simulated, as plain values: mesh and sections, supports, road, vehicles, travel, the scenario. No file is read here.
+
+pub mod direction;
+pub mod mesh;
+pub mod road;
+pub mod run_params;
+pub mod scenario;
+pub mod support;
+pub mod vehicle;

@@ -1,0 +1,4 @@
+//! Closed-form references: Frýba's series for moving forces and the single-span frequency equations.
+
+pub mod analytic;
+pub mod closed_form;

@@ -1,0 +1,616 @@
+//! Output files and directories, safe with the user's files.
+//!
+//! - A single output file (`modes --out`, `validate --out`) is written to a temporary name
+//!   beside it and renamed into place, but only when the path is new or a regular file (through
+//!   a symlink: the file it points at). A device, FIFO or socket is written straight through,
+//!   never replaced. [`check_output_file`] refuses an existing file without `--force` and any
+//!   path that is one of the run's inputs.
+//! - An output directory ([`OutputDir`]) is filled as a hidden sibling `.NAME.vbi-tmp-PID` and
+//!   swapped into place whole when the run has succeeded, its `summary.json` marked
+//!   `"complete": true` last; an advisory lock `.NAME.vbi-lock` keeps a second writer out.
+//!   Temporaries are registered so an interrupt can remove them ([`remove_temporaries`]), and
+//!   those of a dead process are removed by the next run.
+
+use crate::error::{Result, VbiError};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Temporary files and directories of this process, removed on an interrupt.
+static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn register(p: &Path) {
+    if let Ok(mut v) = TEMPORARIES.lock() {
+        v.push(p.to_path_buf());
+    }
+}
+
+fn unregister(p: &Path) {
+    if let Ok(mut v) = TEMPORARIES.lock() {
+        v.retain(|q| q != p);
+    }
+}
+
+fn remove_any(p: &Path) {
+    // a worker thread may still be adding files to a directory: try a few times
+    for _ in 0..3 {
+        let gone = match std::fs::symlink_metadata(p) {
+            Err(_) => true,
+            Ok(m) if m.is_dir() => std::fs::remove_dir_all(p).is_ok(),
+            Ok(_) => std::fs::remove_file(p).is_ok(),
+        };
+        if gone {
+            return;
+        }
+    }
+}
+
+/// Remove every temporary file, directory and lock of this process (for the SIGINT handler).
+pub fn remove_temporaries() {
+    let list = match TEMPORARIES.lock() {
+        Ok(mut v) => std::mem::take(&mut *v),
+        Err(_) => return,
+    };
+    for p in list.iter().rev() {
+        remove_any(p);
+    }
+}
+
+/// Whether process `pid` is running. Without /proc (not Linux) every process counts as
+/// running, so nothing of another process is ever removed.
+fn pid_alive(pid: u32) -> bool {
+    pid == std::process::id()
+        || !Path::new("/proc/self").exists()
+        || Path::new("/proc").join(pid.to_string()).exists()
+}
+
+/// The pid at the end of `name` after `prefix` (`.x.vbi-tmp-123` → 123).
+fn pid_suffix(name: &str, prefix: &str) -> Option<u32> {
+    name.strip_prefix(prefix)?.parse().ok()
+}
+
+/// Remove entries of `dir` named `<prefix><pid>` whose process has died.
+fn remove_stale(dir: &Path, prefixes: &[String]) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        for p in prefixes {
+            if let Some(pid) = pid_suffix(&name, p) {
+                if !pid_alive(pid) {
+                    remove_any(&e.path());
+                }
+            }
+        }
+    }
+}
+
+/// Rename the entry `<prefix><pid>` of `dir` of a dead process back to `target`.
+fn restore_stale(dir: &Path, prefix: &str, target: &Path) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if pid_suffix(&name, prefix).is_some_and(|pid| !pid_alive(pid))
+            && std::fs::rename(e.path(), target).is_ok()
+        {
+            return;
+        }
+    }
+}
+
+/// What an output path names.
+enum Target {
+    /// nothing yet
+    New,
+    /// a regular file, possibly through symlinks: the file itself
+    Regular(PathBuf),
+    /// a device, FIFO or socket (or a dangling symlink): written through, never replaced
+    Special,
+    Dir,
+}
+
+fn target(path: &Path) -> std::io::Result<Target> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => Ok(Target::Dir),
+        Ok(m) if m.is_file() => Ok(Target::Regular(std::fs::canonicalize(path)?)),
+        Ok(_) => Ok(Target::Special),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if std::fs::symlink_metadata(path).is_ok() {
+                Ok(Target::Special)
+            } else {
+                Ok(Target::New)
+            }
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Whether `path` is one of `inputs` (compared as canonical paths).
+fn is_input(path: &Path, inputs: &[PathBuf]) -> Option<PathBuf> {
+    let p = std::fs::canonicalize(path).ok()?;
+    inputs
+        .iter()
+        .find(|i| std::fs::canonicalize(i).is_ok_and(|c| c == p))
+        .cloned()
+}
+
+/// Refuse an output file that is one of the run's `inputs` (even with `--force`), a
+/// directory, or an existing regular file without `force`. Devices and FIFOs are accepted:
+/// they are written through.
+pub fn check_output_file(path: &Path, force: bool, inputs: &[PathBuf]) -> Result<()> {
+    let shown = path.display();
+    if let Some(i) = is_input(path, inputs) {
+        return Err(VbiError::Usage(format!(
+            "output {shown} is an input of this run ({}): refusing to overwrite it, choose another path",
+            i.display()
+        )));
+    }
+    match target(path).map_err(|e| VbiError::write(path, e))? {
+        Target::Dir => Err(VbiError::Usage(format!(
+            "output {shown} is a directory: expected a file name"
+        ))),
+        Target::Regular(_) if !force => Err(VbiError::Usage(format!(
+            "output {shown} exists: pass --force to replace it, or choose another path"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// `.<name><tag><pid>` beside `path`.
+fn sibling(path: &Path, tag: &str) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}{tag}{}", std::process::id()))
+}
+
+/// Write `path` through `fill`: a new path or a regular file atomically (temporary sibling,
+/// renamed when complete; on any error nothing is left), a device or FIFO straight through.
+pub fn write_atomic(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let fail = |e| VbiError::write(path, e);
+    let real = match target(path).map_err(fail)? {
+        Target::Dir => {
+            return Err(VbiError::Usage(format!(
+                "output {} is a directory: expected a file name",
+                path.display()
+            )))
+        }
+        Target::Special => {
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(fail)?;
+            let mut w = std::io::BufWriter::new(f);
+            return fill(&mut w).and_then(|()| w.flush()).map_err(fail);
+        }
+        Target::Regular(real) => real,
+        Target::New => path.to_path_buf(),
+    };
+    if let Some(dir) = real.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).map_err(|e| VbiError::write(dir, e))?;
+            let name = real.file_name().unwrap_or_default().to_string_lossy();
+            remove_stale(dir, &[format!(".{name}.partial-")]);
+        }
+    }
+    let tmp = sibling(&real, ".partial-");
+    register(&tmp);
+    let result = (|| {
+        let f = std::fs::File::create(&tmp)?;
+        let mut w = std::io::BufWriter::new(f);
+        fill(&mut w)?;
+        w.flush()?;
+        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        std::fs::rename(&tmp, &real)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    unregister(&tmp);
+    result.map_err(fail)
+}
+
+/// A CSV table: header and rows of already formatted cells (empty string = empty cell).
+pub fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result<()> {
+    write_atomic(path, |w| {
+        let mut c = csv::Writer::from_writer(w);
+        c.write_record(header).map_err(std::io::Error::other)?;
+        for r in rows {
+            c.write_record(r).map_err(std::io::Error::other)?;
+        }
+        c.flush()
+    })
+}
+
+/// Write several files so that either all appear complete or none does: each is rendered in
+/// memory, written under a temporary name, and renamed only once every write has succeeded.
+/// (Inside an [`OutputDir`] the whole directory is swapped in as well.)
+pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    let mut written: Vec<PathBuf> = Vec::new();
+    let cleanup = |w: &[PathBuf]| {
+        for p in w {
+            let _ = std::fs::remove_file(p);
+            unregister(p);
+        }
+    };
+    for (path, bytes) in files {
+        if let Some(dir) = path.parent() {
+            if !dir.as_os_str().is_empty() {
+                if let Err(e) = std::fs::create_dir_all(dir) {
+                    cleanup(&written);
+                    return Err(VbiError::write(dir, e));
+                }
+            }
+        }
+        let tmp = sibling(path, ".partial-");
+        register(&tmp);
+        written.push(tmp.clone());
+        if let Err(e) = std::fs::write(&tmp, bytes) {
+            cleanup(&written);
+            return Err(VbiError::write(path, e));
+        }
+    }
+    for ((path, _), tmp) in files.iter().zip(&written) {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            cleanup(&written);
+            return Err(VbiError::write(path, e));
+        }
+        unregister(tmp);
+    }
+    Ok(())
+}
+
+/// Whether a directory entry is something vbi writes into an output directory, so that
+/// `--force` may replace it: CSV, JSON, PNG and SVG files, `figures/`, unfinished temporaries.
+fn written_by_vbi(entry: &std::fs::DirEntry) -> bool {
+    let name = entry.file_name().to_string_lossy().into_owned();
+    let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+    if is_dir {
+        return name == "figures"
+            && std::fs::read_dir(entry.path())
+                .map(|rd| rd.flatten().all(|e| written_by_vbi(&e)))
+                .unwrap_or(false);
+    }
+    [".csv", ".json", ".png", ".svg", ".partial"]
+        .iter()
+        .any(|x| name.ends_with(x))
+        || name.contains(".partial-")
+}
+
+/// An output directory written whole: files go into [`OutputDir::path`] (a hidden sibling of
+/// the target), and [`OutputDir::commit`] swaps it into place. Dropped without a commit (an
+/// error, a panic), it removes its temporary directory and its lock.
+pub struct OutputDir {
+    target: PathBuf,
+    tmp: PathBuf,
+    lock: PathBuf,
+    committed: bool,
+}
+
+impl OutputDir {
+    /// Lock `target` for this process and create the temporary directory. Refuses a target
+    /// that is not a directory, one that holds an input, a non-empty one without `force`, and
+    /// with `force` one holding files vbi does not write; a lock held by a live process is an
+    /// error, a dead one's lock and temporaries are removed.
+    pub fn create(target: &Path, force: bool, inputs: &[PathBuf]) -> Result<OutputDir> {
+        let shown = target.display().to_string();
+        let usage = |m: String| VbiError::Usage(format!("output directory {shown} {m}"));
+        // an absolute target with a plain last component (`--out .` works too)
+        let target = if target.exists() {
+            std::fs::canonicalize(target).map_err(|e| VbiError::write(target, e))?
+        } else {
+            let name = target
+                .file_name()
+                .ok_or_else(|| usage("has no directory name".into()))?;
+            let parent = match target.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p,
+                _ => Path::new("."),
+            };
+            std::fs::create_dir_all(parent).map_err(|e| VbiError::write(parent, e))?;
+            std::fs::canonicalize(parent)
+                .map_err(|e| VbiError::write(parent, e))?
+                .join(name)
+        };
+        let meta = std::fs::metadata(&target).ok();
+        if meta.as_ref().is_some_and(|m| !m.is_dir()) {
+            return Err(usage("exists and is not a directory".into()));
+        }
+        for i in inputs {
+            if let Ok(c) = std::fs::canonicalize(i) {
+                if c.starts_with(&target) {
+                    return Err(usage(format!(
+                        "holds an input of this run ({}): choose another --out",
+                        i.display()
+                    )));
+                }
+            }
+        }
+        let name = target
+            .file_name()
+            .ok_or_else(|| usage("is a file-system root".into()))?
+            .to_string_lossy()
+            .into_owned();
+        let lock = target.with_file_name(format!(".{name}.vbi-lock"));
+        take_lock(&lock, &shown)?;
+        let mut out = OutputDir {
+            tmp: sibling(&target, ".vbi-tmp-"),
+            target,
+            lock,
+            committed: false,
+        };
+        register(&out.lock);
+        let parent = out.target.parent().unwrap_or(Path::new("/")).to_path_buf();
+        // a run that died between the two renames of its commit left the previous output
+        // aside: put it back
+        if !out.target.exists() {
+            restore_stale(&parent, &format!(".{name}.vbi-old-"), &out.target);
+        }
+        remove_stale(
+            &parent,
+            &[format!(".{name}.vbi-tmp-"), format!(".{name}.vbi-old-")],
+        );
+        if std::fs::metadata(&out.target).is_ok() {
+            let entries: Vec<std::fs::DirEntry> = std::fs::read_dir(&out.target)
+                .map_err(|e| VbiError::write(&out.target, e))?
+                .flatten()
+                .collect();
+            if !entries.is_empty() && !force {
+                return Err(usage(
+                    "exists and is not empty: pass --force to replace it, or choose another --out"
+                        .into(),
+                ));
+            }
+            let foreign: Vec<String> = entries
+                .iter()
+                .filter(|e| !written_by_vbi(e))
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect();
+            if !foreign.is_empty() {
+                return Err(usage(format!(
+                    "holds files vbi does not write ({}): --force replaces only a directory of vbi outputs; move them or choose another --out",
+                    foreign.join(", ")
+                )));
+            }
+        }
+        remove_any(&out.tmp);
+        std::fs::create_dir(&out.tmp).map_err(|e| VbiError::write(&out.tmp, e))?;
+        register(&out.tmp);
+        out.committed = false;
+        Ok(out)
+    }
+
+    /// Where the run writes its files until the commit.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// The final directory.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Mark `summary.json` (if any) `"complete": true`, written last, then swap the directory
+    /// into place; an old one is moved aside first and removed after.
+    pub fn commit(mut self) -> Result<()> {
+        let summary = self.tmp.join("summary.json");
+        if summary.exists() {
+            let text = std::fs::read(&summary).map_err(|e| VbiError::write(&summary, e))?;
+            let mut v: serde_json::Value = serde_json::from_slice(&text)
+                .map_err(|e| VbiError::write(&summary, std::io::Error::other(e.to_string())))?;
+            if let Some(o) = v.as_object_mut() {
+                o.insert("complete".into(), serde_json::Value::Bool(true));
+            }
+            let bytes = serde_json::to_vec_pretty(&v).expect("serialising a JSON value");
+            write_atomic(&summary, |w| w.write_all(&bytes))?;
+        }
+        let fail = |e| VbiError::write(&self.target, e);
+        if self.target.exists() {
+            // the old output is not registered: an interrupt between the renames leaves it
+            // aside, and the next run puts it back
+            let old = sibling(&self.target, ".vbi-old-");
+            remove_any(&old);
+            std::fs::rename(&self.target, &old).map_err(fail)?;
+            if let Err(e) = std::fs::rename(&self.tmp, &self.target) {
+                let _ = std::fs::rename(&old, &self.target);
+                return Err(fail(e));
+            }
+            remove_any(&old);
+        } else {
+            std::fs::rename(&self.tmp, &self.target).map_err(fail)?;
+        }
+        self.committed = true;
+        unregister(&self.tmp);
+        Ok(())
+    }
+}
+
+impl Drop for OutputDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            remove_any(&self.tmp);
+            unregister(&self.tmp);
+        }
+        let _ = std::fs::remove_file(&self.lock);
+        unregister(&self.lock);
+    }
+}
+
+/// Create the advisory lock file `lock` holding this pid; a lock of a dead process is removed.
+fn take_lock(lock: &Path, shown: &str) -> Result<()> {
+    for _ in 0..2 {
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(lock)
+        {
+            Ok(mut f) => {
+                return writeln!(f, "{}", std::process::id()).map_err(|e| VbiError::write(lock, e))
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                let holder = std::fs::read_to_string(lock)
+                    .ok()
+                    .and_then(|s| s.trim().parse::<u32>().ok());
+                match holder {
+                    Some(pid) if pid_alive(pid) => {
+                        return Err(VbiError::Usage(format!(
+                            "output directory {shown} is being written by another vbi (pid {pid}, lock file {}): wait for it to finish, or choose another --out",
+                            lock.display()
+                        )))
+                    }
+                    // dead, or not yet written by a process that has just created it
+                    None if lock_is_fresh(lock) => {
+                        return Err(VbiError::Usage(format!(
+                            "output directory {shown} is locked by another vbi (lock file {}): wait for it to finish, or remove the lock file if no vbi is running",
+                            lock.display()
+                        )))
+                    }
+                    _ => {
+                        let _ = std::fs::remove_file(lock);
+                    }
+                }
+            }
+            Err(e) => return Err(VbiError::write(lock, e)),
+        }
+    }
+    Err(VbiError::Usage(format!(
+        "output directory {shown}: could not take the lock {}",
+        lock.display()
+    )))
+}
+
+/// A lock file without a pid younger than a few seconds may still be being written.
+fn lock_is_fresh(lock: &Path) -> bool {
+    std::fs::metadata(lock)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .is_some_and(|age| age.as_secs() < 10)
+}
+
+/// A figure or file name from a data file: a plain name, not a path (no separators, no `..`,
+/// not absolute, no control characters), so it cannot point outside its directory.
+pub fn plain_file_name(name: &str) -> std::result::Result<(), String> {
+    let ok = !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\'])
+        && !name.chars().any(char::is_control)
+        && Path::new(name).components().count() == 1;
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "name {name:?} is not a plain file name (no directories, no `..`, not absolute)"
+        ))
+    }
+}
+
+/// Render a CSV table into bytes.
+pub fn csv_bytes(header: &[String], rows: impl Iterator<Item = Vec<String>>) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header).expect("writing to memory");
+    for r in rows {
+        w.write_record(&r).expect("writing to memory");
+    }
+    w.into_inner().expect("writing to memory")
+}
+
+/// The three files of `vbi simulate`: history.csv, envelope.csv, summary.json (their columns
+/// and document are built in `tables`).
+/// `statics`: the quasi-static (y, M) maxima, for the dynamic amplification factors.
+pub fn run_files(
+    dir: &Path,
+    speed_kmh: f64,
+    res: &crate::fe::coupled::RunResult,
+    statics: Option<(f64, f64)>,
+) -> Vec<(PathBuf, Vec<u8>)> {
+    use crate::report::tables;
+    let summary = tables::run_summary(speed_kmh, res, statics);
+    let json = serde_json::to_vec_pretty(&summary).expect("serialising a JSON value");
+    vec![
+        (dir.join("history.csv"), tables::csv(&tables::history(res))),
+        (
+            dir.join("envelope.csv"),
+            tables::csv(&tables::envelope(res)),
+        ),
+        (dir.join("summary.json"), json),
+    ]
+}
+
+/// `sweep.csv` and `summary.json` of `vbi sweep`.
+pub fn sweep_files(
+    dir: &Path,
+    method: &str,
+    res: &crate::studies::sweep::SweepResult,
+) -> Vec<(PathBuf, Vec<u8>)> {
+    use crate::report::tables;
+    let summary = tables::sweep_summary(method, res);
+    vec![
+        (
+            dir.join("sweep.csv"),
+            tables::csv(&tables::sweep_table(res)),
+        ),
+        (
+            dir.join("summary.json"),
+            serde_json::to_vec_pretty(&summary).expect("JSON value"),
+        ),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_write_leaves_nothing() {
+        let dir = std::env::temp_dir().join(format!("vbi-out-{}", std::process::id()));
+        let path = dir.join("x.csv");
+        let r = write_atomic(&path, |w| {
+            w.write_all(b"half")?;
+            Err(std::io::Error::other("boom"))
+        });
+        assert!(r.is_err());
+        assert!(!path.exists());
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+        write_csv(&path, &["a".into()], &[vec!["1".into()]]).unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "a\n1\n");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn only_plain_file_names_pass() {
+        for good in ["fig03_midspan_deflection", "a.b", "x-1"] {
+            assert!(plain_file_name(good).is_ok(), "{good}");
+        }
+        for bad in [
+            "../victim/pwned",
+            "/etc/passwd",
+            "a/b",
+            "..",
+            ".",
+            "",
+            "a\\b",
+            "x\ny",
+            "C:",
+        ] {
+            if bad == "C:" {
+                continue; // a plain name on Unix
+            }
+            assert!(plain_file_name(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn stale_entries_are_recognised_by_their_pid() {
+        assert_eq!(pid_suffix(".run.vbi-tmp-123", ".run.vbi-tmp-"), Some(123));
+        assert_eq!(pid_suffix(".run.vbi-tmp-x", ".run.vbi-tmp-"), None);
+        assert!(pid_alive(std::process::id()));
+    }
+}

@@ -1,0 +1,557 @@
+//! Scientific figures (line charts and waterfalls) written as PNG and SVG.
+//!
+//! Pure Rust: text is rendered with an embedded DejaVu Sans font through `ab_glyph`, so no
+//! system font library is needed. Every figure is written to `<stem>.png` (1200×800) and
+//! `<stem>.svg`, each first written under a temporary name and then renamed into place.
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::element::{DashedPathElement, DynElement, IntoDynElement};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{register_font, FontStyle};
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// Figure size in pixels (PNG) and user units (SVG).
+const SIZE: (u32, u32) = (1200, 800);
+/// Font family under which the embedded font is registered.
+const FONT: &str = "sans-serif";
+/// Line colours (Tableau 10), cycled over the series.
+const COLOURS: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// One curve.
+pub struct Series<'a> {
+    /// Legend text; series with an empty label get no legend entry.
+    pub label: &'a str,
+    /// Abscissae.
+    pub x: &'a [f64],
+    /// Ordinates, same length as `x`.
+    pub y: &'a [f64],
+}
+
+/// A line chart written to `<stem>.png` (1200×800) and `<stem>.svg`.
+pub struct LinePlot<'a> {
+    /// Caption above the chart (may be empty).
+    pub title: &'a str,
+    /// Horizontal axis description, units included.
+    pub x_label: &'a str,
+    /// Vertical axis description, units included.
+    pub y_label: &'a str,
+    /// The curves, drawn in order.
+    pub series: Vec<Series<'a>>,
+    /// A fixed vertical range (e.g. the deck for a location), or `None` to fit the data.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// A waterfall (stacked offset curves) of a field f(x, t): curve k is drawn at height
+/// `times[k] + s·values[k][i]`, where `s` makes `peak` (default: the largest |f| of the drawn
+/// curves) equal to `amplitude_fraction` times the mean spacing between the times. Curves in
+/// front (earlier times) hide the parts of later curves that fall behind them; a scale bar at
+/// the right shows `peak` in units of `value_label`; the `supports` are marked on the x axis.
+pub struct Waterfall<'a> {
+    /// Caption above the chart (may be empty).
+    pub title: &'a str,
+    /// Horizontal axis description, units included.
+    pub x_label: &'a str,
+    /// Vertical (time) axis description, units included.
+    pub t_label: &'a str,
+    /// Description of the plotted field, units included (shown by the scale bar).
+    pub value_label: &'a str,
+    /// Positions shared by all curves.
+    pub x: &'a [f64],
+    /// One time per curve.
+    pub times: &'a [f64],
+    /// `values[k][i] = f(x[i], times[k])`.
+    pub values: &'a [Vec<f64>],
+    /// Largest |f| as a multiple of the time spacing between curves (e.g. 3.0).
+    pub amplitude_fraction: f64,
+    /// The |f| the scale bar stands for: the field's true peak when the curves are a sample of
+    /// its history; `None`: the largest drawn |f|.
+    pub peak: Option<f64>,
+    /// x of the supports, marked by triangles under the curves and faint vertical lines.
+    pub supports: &'a [f64],
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type Segments = Vec<Vec<(f64, f64)>>;
+
+/// A figure whose data has been checked, drawable on any backend.
+trait Figure {
+    /// Draws the whole figure onto `root`.
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+impl LinePlot<'_> {
+    /// Draw both files; the axis ranges fit all finite data with 5 % margins (raised at the
+    /// top if the data would run under the legend); a legend box in the upper right when any
+    /// label is non-empty; series are told apart by colour and by line style (solid, dashed,
+    /// dotted, long dashes, cycled).
+    pub fn write(&self, stem: &Path) -> Result<(), PlotError> {
+        let fail = |m: String| PlotError::Draw(format!("{}: {m}", stem.display()));
+        if self.series.is_empty() {
+            return Err(fail("no series to plot".into()));
+        }
+        let mut curves = Vec::with_capacity(self.series.len());
+        for (k, s) in self.series.iter().enumerate() {
+            if s.x.len() != s.y.len() {
+                return Err(fail(format!(
+                    "series {k} ({:?}) has {} x but {} y values",
+                    s.label,
+                    s.x.len(),
+                    s.y.len()
+                )));
+            }
+            curves.push(segments(s.x.iter().copied().zip(s.y.iter().copied())));
+        }
+        let pts = || curves.iter().flatten().flatten().copied();
+        let (x, mut y) = (
+            range(pts().map(|p| p.0)).ok_or_else(|| fail("no finite data".into()))?,
+            range(pts().map(|p| p.1)).ok_or_else(|| fail("no finite data".into()))?,
+        );
+        let labels: Vec<&str> = self.series.iter().map(|s| s.label).collect();
+        let rows = labels.iter().filter(|l| !l.is_empty()).count();
+        if let Some((lo, hi)) = self.y_range {
+            if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+                return Err(fail(format!("vertical range {lo}..{hi} is empty")));
+            }
+            y = (lo, hi);
+        } else if rows > 0 {
+            // Estimated legend box as fractions of the plotting area (about 1050×620 px).
+            let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+            let wf = (90.0 + 13.0 * chars as f64) / 1050.0;
+            let hf = (30.0 + 30.0 * rows as f64) / 620.0;
+            let x_left = x.1 - wf * (x.1 - x.0);
+            let top = pts().filter(|p| p.0 >= x_left).map(|p| p.1);
+            if let Some((_, t)) = bounds(top) {
+                let pad = t + 0.03 * (y.1 - y.0);
+                if pad > y.1 - hf * (y.1 - y.0) && hf < 0.6 {
+                    y.1 = (pad - hf * y.0) / (1.0 - hf);
+                }
+            }
+        }
+        save(
+            stem,
+            &Lines {
+                plot: self,
+                curves,
+                labels,
+                x,
+                y,
+            },
+        )
+    }
+}
+
+/// A checked [`LinePlot`].
+struct Lines<'p, 'a> {
+    plot: &'p LinePlot<'a>,
+    curves: Vec<Segments>,
+    labels: Vec<&'a str>,
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Figure for Lines<'_, '_> {
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String> {
+        let p = self.plot;
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = axes(&root, p.title, self.x, self.y, 40)?;
+        mesh(&mut chart, (p.x_label, p.y_label), self.x, self.y, true)?;
+        for (k, segs) in self.curves.iter().enumerate() {
+            let style = COLOURS[k % COLOURS.len()].stroke_width(3);
+            let anno = chart
+                .draw_series(segs.iter().map(|s| stroke(s.clone(), k, style)))
+                .map_err(|e| e.to_string())?;
+            if !self.labels[k].is_empty() {
+                anno.label(self.labels[k])
+                    .legend(move |(x, y)| stroke(vec![(x, y), (x + 44, y)], k, style));
+            }
+        }
+        if self.labels.iter().any(|l| !l.is_empty()) {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .margin(12)
+                .legend_area_size(52)
+                .label_font((FONT, 22))
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())
+    }
+}
+
+impl Waterfall<'_> {
+    /// Draw both files; the vertical range fits all drawn (finite) curve points with 5 %
+    /// margins.
+    pub fn write(&self, stem: &Path) -> Result<(), PlotError> {
+        let fail = |m: String| PlotError::Draw(format!("{}: {m}", stem.display()));
+        if self.times.is_empty() || self.x.is_empty() {
+            return Err(fail("waterfall needs at least one x and one time".into()));
+        }
+        if self.values.len() != self.times.len() {
+            return Err(fail(format!(
+                "{} times but {} curves",
+                self.times.len(),
+                self.values.len()
+            )));
+        }
+        if let Some(k) = self.values.iter().position(|v| v.len() != self.x.len()) {
+            return Err(fail(format!(
+                "curve {k} has {} values for {} x",
+                self.values[k].len(),
+                self.x.len()
+            )));
+        }
+        if !(self.amplitude_fraction.is_finite() && self.amplitude_fraction > 0.0) {
+            return Err(fail("amplitude_fraction must be finite and > 0".into()));
+        }
+        let t = bounds(self.times.iter().copied()).ok_or_else(|| fail("no finite time".into()))?;
+        let fmax = self.values.iter().flatten().filter(|v| v.is_finite());
+        let fmax = fmax.fold(0.0f64, |m, v| m.max(v.abs()));
+        let n = self.times.iter().filter(|t| t.is_finite()).count();
+        // Mean spacing of the times (1 time unit for a single curve).
+        let dt = if n > 1 {
+            (t.1 - t.0) / (n - 1) as f64
+        } else {
+            1.0
+        };
+        let fmax = match self.peak {
+            Some(p) if p.is_finite() && p > 0.0 => p,
+            _ => fmax,
+        };
+        let bar = self.amplitude_fraction * dt;
+        let scale = if fmax > 0.0 { bar / fmax } else { 0.0 };
+        let mut order: Vec<usize> = (0..self.times.len())
+            .filter(|&k| self.times[k].is_finite())
+            .collect();
+        // Back to front: latest time first, so earlier curves are drawn over it.
+        order.sort_by(|&a, &b| self.times[b].total_cmp(&self.times[a]));
+        let curves: Vec<(f64, Segments)> = order
+            .iter()
+            .map(|&k| {
+                let tk = self.times[k];
+                let pts = self.values[k].iter().map(|v| tk + scale * v);
+                (tk, segments(self.x.iter().copied().zip(pts)))
+            })
+            .collect();
+        let pts = || curves.iter().flat_map(|c| c.1.iter().flatten());
+        let x = range(pts().map(|p| p.0)).ok_or_else(|| fail("no finite data".into()))?;
+        let mut y = range(pts().map(|p| p.1)).ok_or_else(|| fail("no finite data".into()))?;
+        if !self.supports.is_empty() {
+            // room for the support marks under the first curve
+            y.0 -= 0.04 * (y.1 - y.0);
+        }
+        let fig = Falls {
+            plot: self,
+            curves,
+            x,
+            y,
+            bar,
+            fmax,
+        };
+        save(stem, &fig)
+    }
+}
+
+/// A checked [`Waterfall`]: curves back to front, each with its time.
+struct Falls<'p, 'a> {
+    plot: &'p Waterfall<'a>,
+    curves: Vec<(f64, Segments)>,
+    x: (f64, f64),
+    y: (f64, f64),
+    bar: f64,
+    fmax: f64,
+}
+
+impl Figure for Falls<'_, '_> {
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String> {
+        let p = self.plot;
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = axes(&root, p.title, self.x, self.y, 110)?;
+        mesh(&mut chart, (p.x_label, p.t_label), self.x, self.y, false)?;
+        let line = RGBColor(20, 40, 90).stroke_width(2);
+        for (t, segs) in &self.curves {
+            // White area below each curve hides the parts of later curves behind it.
+            let floor = t - self.bar;
+            chart
+                .draw_series(segs.iter().filter(|s| s.len() > 1).map(|s| {
+                    let (a, b) = (s[0].0, s[s.len() - 1].0);
+                    let mut poly = s.clone();
+                    poly.extend([(b, floor.max(self.y.0)), (a, floor.max(self.y.0))]);
+                    Polygon::new(poly, WHITE.filled())
+                }))
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(segs.iter().map(|s| stroke(s.clone(), 0, line)))
+                .map_err(|e| e.to_string())?;
+        }
+        // Supports: a faint line through the curves and a triangle under them.
+        let (xs, ys) = (self.x.1 - self.x.0, self.y.1 - self.y.0);
+        for &xp in p
+            .supports
+            .iter()
+            .filter(|x| (self.x.0..=self.x.1).contains(*x))
+        {
+            let grey = RGBColor(150, 150, 150).stroke_width(1);
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(
+                    vec![(xp, self.y.0), (xp, self.y.1)],
+                    6,
+                    6,
+                    grey,
+                )))
+                .map_err(|e| e.to_string())?;
+            let (w, h) = (0.012 * xs, 0.035 * ys);
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    vec![(xp, self.y.0 + h), (xp - w, self.y.0), (xp + w, self.y.0)],
+                    BLACK.filled(),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+        // Scale bar in the right margin: its length is the peak |f|.
+        if self.fmax > 0.0 {
+            let mid = 0.5 * (self.y.0 + self.y.1);
+            let (px, y0) = chart.backend_coord(&(self.x.1, mid - 0.5 * self.bar));
+            let (_, y1) = chart.backend_coord(&(self.x.1, mid + 0.5 * self.bar));
+            let bx = px + 30;
+            let black = BLACK.stroke_width(2);
+            for seg in [
+                [(bx, y0), (bx, y1)],
+                [(bx - 6, y0), (bx + 6, y0)],
+                [(bx - 6, y1), (bx + 6, y1)],
+            ] {
+                root.draw(&PathElement::new(seg.to_vec(), black))
+                    .map_err(|e| e.to_string())?;
+            }
+            let text = format!("{}: bar = {}", p.value_label, number(self.fmax));
+            let style = TextStyle::from((FONT, 22).into_font())
+                .transform(FontTransform::Rotate90)
+                .pos(Pos::new(HPos::Center, VPos::Center));
+            root.draw(&Text::new(text, (bx + 30, (y0 + y1) / 2), style))
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())
+    }
+}
+
+/// Builds the chart frame: caption, label areas and the coordinate ranges.
+fn axes<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+    right: u32,
+) -> Result<Chart<'a, DB>, String> {
+    let mut b = ChartBuilder::on(root);
+    b.margin(20)
+        .margin_right(right)
+        .x_label_area_size(75)
+        .y_label_area_size(115);
+    if !title.is_empty() {
+        b.caption(title, (FONT, 34));
+    }
+    b.build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(|e| e.to_string())
+}
+
+/// Draws the axes with their descriptions, tick labels and (if `grid`) grid lines; ticks
+/// switch to scientific notation for very small or very large magnitudes.
+fn mesh<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    desc: (&str, &str),
+    x: (f64, f64),
+    y: (f64, f64),
+    grid: bool,
+) -> Result<(), String> {
+    let sci = |r: (f64, f64)| !(1e-3..1e4).contains(&r.0.abs().max(r.1.abs()));
+    let tick = |v: &f64| {
+        let s = format!("{v:.2e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        if m == "0" || m == "-0" {
+            "0".to_string()
+        } else {
+            format!("{m}e{e}")
+        }
+    };
+    let mut m = chart.configure_mesh();
+    m.x_desc(desc.0)
+        .y_desc(desc.1)
+        .label_style((FONT, 22))
+        .axis_desc_style((FONT, 26))
+        .max_light_lines(4)
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(200, 200, 200));
+    if !grid {
+        m.disable_mesh();
+    }
+    if sci(x) {
+        m.x_label_formatter(&tick);
+    }
+    if sci(y) {
+        m.y_label_formatter(&tick);
+    }
+    m.draw().map_err(|e| e.to_string())
+}
+
+/// A path in style `k % 4`: solid, dashed, dotted or long-dashed; a dot for a lone point.
+fn stroke<DB: DrawingBackend, C: Clone + 'static>(
+    pts: Vec<C>,
+    k: usize,
+    style: ShapeStyle,
+) -> DynElement<'static, DB, C> {
+    let dashed = |on: u32, off: u32| DashedPathElement::new(pts.clone(), on, off, style);
+    match k % 4 {
+        _ if pts.len() == 1 => Circle::new(pts[0].clone(), 4, style.filled()).into_dyn(),
+        1 => dashed(14, 8).into_dyn(),
+        2 => dashed(3, 6).into_dyn(),
+        3 => dashed(28, 8).into_dyn(),
+        _ => PathElement::new(pts, style).into_dyn(),
+    }
+}
+
+/// Splits a sequence of points into runs of finite points.
+fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Segments {
+    let mut out: Segments = vec![Vec::new()];
+    for p in pts {
+        match (
+            p.0.is_finite() && p.1.is_finite(),
+            out.last().map_or(0, Vec::len),
+        ) {
+            (true, _) => out.last_mut().expect("non-empty").push(p),
+            (false, 0) => {}
+            (false, _) => out.push(Vec::new()),
+        }
+    }
+    out.retain(|s| !s.is_empty());
+    out
+}
+
+/// The smallest and largest finite value, if any.
+fn bounds(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    v.filter(|v| v.is_finite()).fold(None, |r, v| {
+        Some(r.map_or((v, v), |(a, b): (f64, f64)| (a.min(v), b.max(v))))
+    })
+}
+
+/// The range of the finite values widened by 5 % on each side (or by ±10 % / ±1 of the
+/// value if they are all equal); `None` without finite values or if it overflows.
+fn range(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = bounds(v)?;
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        (lo - d, hi + d)
+    };
+    let m = 0.05 * (hi - lo);
+    let r = (lo - m, hi + m);
+    (r.0.is_finite() && r.1.is_finite() && r.1 > r.0).then_some(r)
+}
+
+/// A compact, readable number: fixed point for moderate magnitudes, else scientific.
+fn number(v: f64) -> String {
+    if (1e-3..1e4).contains(&v.abs()) {
+        format!("{:.4}", v)
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// Registers the embedded DejaVu Sans once; needed before any text is laid out.
+fn fonts() -> Result<(), String> {
+    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
+            .and_then(|()| register_font(FONT, FontStyle::Bold, dejavu::sans::bold()))
+            .map_err(|_| "cannot load the embedded DejaVu Sans font".to_string())
+    })
+    .clone()
+}
+
+/// `<stem><ext>`, keeping any dots already in the stem.
+fn with_ext(stem: &Path, ext: &str) -> PathBuf {
+    let mut s = OsString::from(stem.as_os_str());
+    s.push(ext);
+    s.into()
+}
+
+/// Why a figure was not written: its data or drawing, or the file system.
+#[derive(Debug)]
+pub enum PlotError {
+    /// the data cannot be drawn (no finite values, mismatched lengths) or the renderer failed
+    Draw(String),
+    /// the file could not be written
+    Write(crate::error::VbiError),
+}
+
+impl std::fmt::Display for PlotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlotError::Draw(m) => write!(f, "{m}"),
+            PlotError::Write(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl PlotError {
+    /// As a vbi error: a drawing failure is numerical, a file that could not be written is an
+    /// I/O error (its own exit code); `what` names the figure.
+    pub fn into_error(self, what: &str) -> crate::error::VbiError {
+        match self {
+            PlotError::Draw(m) => crate::error::VbiError::Numerical(format!("{what}: {m}")),
+            PlotError::Write(e) => e,
+        }
+    }
+}
+
+/// Writes `bytes` under a temporary name, then renames it to `path` (`output::write_atomic`:
+/// a device or FIFO is written through, never replaced).
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    crate::report::output::write_atomic(path, |w| w.write_all(bytes)).map_err(PlotError::Write)
+}
+
+/// Renders `fig` to `<stem>.png` and `<stem>.svg`.
+fn save(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
+    let (png, svg) = (with_ext(stem, ".png"), with_ext(stem, ".svg"));
+    let fail = |p: &Path, e: String| PlotError::Draw(format!("{}: {e}", p.display()));
+    fonts().map_err(|e| fail(&png, e))?;
+    let mut rgb = vec![0u8; SIZE.0 as usize * SIZE.1 as usize * 3];
+    fig.draw(BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area())
+        .map_err(|e| fail(&png, e))?;
+    let mut bytes = Vec::new();
+    {
+        let mut enc = ::png::Encoder::new(&mut bytes, SIZE.0, SIZE.1);
+        enc.set_color(::png::ColorType::Rgb);
+        enc.set_depth(::png::BitDepth::Eight);
+        enc.set_compression(::png::Compression::Fast);
+        enc.write_header()
+            .and_then(|mut w| w.write_image_data(&rgb))
+            .map_err(|e| fail(&png, e.to_string()))?;
+    }
+    write_atomic(&png, &bytes)?;
+    let mut text = String::new();
+    fig.draw(SVGBackend::with_string(&mut text, SIZE).into_drawing_area())
+        .map_err(|e| fail(&svg, e))?;
+    write_atomic(&svg, text.as_bytes())
+}

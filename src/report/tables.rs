@@ -1,0 +1,421 @@
+//! Results as named columns and documents: the tables of `vbi simulate` (history, envelope) and
+//! `vbi sweep` as arrays of numbers with their CSV column names, and their `summary.json`
+//! documents. `output::run_files` and `output::sweep_files` render these, so a caller holding
+//! the arrays (the Python package) sees exactly what the files hold, at full precision.
+
+use crate::fe::coupled::RunResult;
+use crate::studies::sweep::SweepResult;
+use std::borrow::Cow;
+
+/// How a column is printed in the CSV files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Rust's shortest round-trip form (`{}`), for positions and speeds
+    Plain,
+    /// six decimals (`{:.6}`), for times and positions along the run
+    Fixed6,
+    /// ten significant digits in scientific form (`{:.9e}`), for responses
+    Sci9,
+}
+
+impl Format {
+    fn cell(self, v: f64) -> String {
+        match self {
+            Format::Plain => format!("{v}"),
+            Format::Fixed6 => format!("{v:.6}"),
+            Format::Sci9 => format!("{v:.9e}"),
+        }
+    }
+}
+
+/// The values of one column.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Values<'a> {
+    Float(Cow<'a, [f64]>, Format),
+    /// a value or an empty cell
+    Optional(Vec<Option<f64>>, Format),
+    Bool(Vec<bool>),
+}
+
+/// One named column of a table (the name is the CSV header, with its unit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column<'a> {
+    pub name: String,
+    pub values: Values<'a>,
+}
+
+impl<'a> Column<'a> {
+    fn borrowed(name: impl Into<String>, v: &'a [f64], format: Format) -> Column<'a> {
+        Column {
+            name: name.into(),
+            values: Values::Float(Cow::Borrowed(v), format),
+        }
+    }
+
+    fn owned(name: impl Into<String>, v: Vec<f64>, format: Format) -> Column<'a> {
+        Column {
+            name: name.into(),
+            values: Values::Float(Cow::Owned(v), format),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        match &self.values {
+            Values::Float(v, _) => v.len(),
+            Values::Optional(v, _) => v.len(),
+            Values::Bool(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The values as numbers: an empty cell is NaN, a boolean 0 or 1.
+    pub fn to_f64(&self) -> Vec<f64> {
+        match &self.values {
+            Values::Float(v, _) => v.to_vec(),
+            Values::Optional(v, _) => v.iter().map(|x| x.unwrap_or(f64::NAN)).collect(),
+            Values::Bool(v) => v.iter().map(|&b| f64::from(u8::from(b))).collect(),
+        }
+    }
+
+    fn cell(&self, i: usize) -> String {
+        match &self.values {
+            Values::Float(v, f) => f.cell(v[i]),
+            Values::Optional(v, f) => v[i].map_or(String::new(), |x| f.cell(x)),
+            Values::Bool(v) => v[i].to_string(),
+        }
+    }
+}
+
+/// A table rendered as CSV: a header row of the column names, then one row per index.
+pub fn csv(columns: &[Column]) -> Vec<u8> {
+    let header: Vec<String> = columns.iter().map(|c| c.name.clone()).collect();
+    let rows = columns.first().map_or(0, Column::len);
+    crate::report::output::csv_bytes(
+        &header,
+        (0..rows).map(|i| columns.iter().map(|c| c.cell(i)).collect()),
+    )
+}
+
+/// The columns of `history.csv`: time, front axle, per probe deflection, moment, shear, velocity
+/// and acceleration, every vehicle DOF by name, every tyre's contact force.
+pub fn history(res: &RunResult) -> Vec<Column<'_>> {
+    use Format::*;
+    let mut c = vec![
+        Column::borrowed("t_s", &res.times, Fixed6),
+        Column::borrowed("x_front_m", &res.x_front, Fixed6),
+    ];
+    for (k, x) in res.probes.iter().enumerate() {
+        c.push(Column::borrowed(
+            format!("deflection_{x}_m"),
+            &res.probe_deflection[k],
+            Sci9,
+        ));
+        c.push(Column::borrowed(
+            format!("moment_{x}_n_m"),
+            &res.probe_moment[k],
+            Sci9,
+        ));
+        c.push(Column::borrowed(
+            format!("shear_{x}_n"),
+            &res.probe_shear[k],
+            Sci9,
+        ));
+        c.push(Column::borrowed(
+            format!("velocity_{x}_m_s"),
+            &res.probe_velocity[k],
+            Sci9,
+        ));
+        c.push(Column::borrowed(
+            format!("acceleration_{x}_m_s2"),
+            &res.probe_acceleration[k],
+            Sci9,
+        ));
+    }
+    for (name, v) in res.vehicle_names.iter().zip(&res.vehicle) {
+        c.push(Column::borrowed(name.clone(), v, Sci9));
+    }
+    // each vehicle DOF's rate and acceleration: body_bounce_m → body_bounce_m_s, _m_s2;
+    // body_pitch_rad → _rad_s, _rad_s2
+    for (name, v) in res.vehicle_names.iter().zip(&res.vehicle_velocity) {
+        c.push(Column::borrowed(format!("{name}_s"), v, Sci9));
+    }
+    for (name, v) in res.vehicle_names.iter().zip(&res.vehicle_acceleration) {
+        c.push(Column::borrowed(format!("{name}_s2"), v, Sci9));
+    }
+    // the vertical accelerations where the people sit and at the body's c.g.
+    for p in &res.comfort_points {
+        if p.weighting == crate::results::weighting::Weighting::Wk {
+            c.push(Column::borrowed(
+                format!("acceleration_{}_m_s2", p.name),
+                &res.vehicle_acceleration[p.dof],
+                Sci9,
+            ));
+        }
+    }
+    for (k, v) in res.contact_force.iter().enumerate() {
+        c.push(Column::borrowed(
+            format!("contact_force_{}_n", k + 1),
+            v,
+            Sci9,
+        ));
+    }
+    c
+}
+
+/// The columns of `envelope.csv`: per node, the largest |y| and |M| with their times, then the
+/// signed extremes of deflection, moment and shear with their times.
+pub fn envelope(res: &RunResult) -> Vec<Column<'_>> {
+    use Format::*;
+    let mut c = vec![
+        Column::borrowed("x_m", &res.nodes, Plain),
+        Column::borrowed("max_abs_deflection_m", &res.max_abs_deflection, Sci9),
+        Column::borrowed("t_deflection_s", &res.t_deflection, Fixed6),
+        Column::borrowed("max_abs_moment_n_m", &res.max_abs_moment, Sci9),
+        Column::borrowed("t_moment_s", &res.t_moment, Fixed6),
+    ];
+    for (what, unit, range) in [
+        ("deflection", "m", &res.deflection_range),
+        ("moment", "n_m", &res.moment_range),
+        ("shear", "n", &res.shear_range),
+    ] {
+        let get =
+            |f: fn(&crate::results::run_result::Extremes) -> f64| range.iter().map(f).collect();
+        c.push(Column::owned(
+            format!("max_{what}_{unit}"),
+            get(|e| e.max),
+            Sci9,
+        ));
+        c.push(Column::owned(
+            format!("t_max_{what}_s"),
+            get(|e| e.t_max),
+            Fixed6,
+        ));
+        c.push(Column::owned(
+            format!("min_{what}_{unit}"),
+            get(|e| e.min),
+            Sci9,
+        ));
+        c.push(Column::owned(
+            format!("t_min_{what}_s"),
+            get(|e| e.t_min),
+            Fixed6,
+        ));
+    }
+    c
+}
+
+/// The `summary.json` document of one crossing at `speed_kmh`. `statics`: the quasi-static
+/// (y, M) maxima, for the dynamic amplification factors.
+pub fn run_summary(
+    speed_kmh: f64,
+    res: &RunResult,
+    statics: Option<(f64, f64)>,
+) -> serde_json::Value {
+    let mx = crate::results::response::maxima(res);
+    let sg = crate::results::response::signed(res);
+    let probes: Vec<serde_json::Value> = crate::results::response::probe_summary(res)
+        .iter()
+        .zip(&res.probes)
+        .map(|(p, x)| {
+            let (d, m, v) = (p.deflection, p.moment, p.shear);
+            serde_json::json!({
+                "x_m": x,
+                "min_deflection_m": d.min, "t_min_deflection_s": d.t_min,
+                "max_deflection_m": d.max, "t_max_deflection_s": d.t_max,
+                "max_abs_moment_n_m": p.max_abs_moment,
+                "max_moment_n_m": m.max, "t_max_moment_s": m.t_max,
+                "min_moment_n_m": m.min, "t_min_moment_s": m.t_min,
+                "max_shear_n": v.max, "t_max_shear_s": v.t_max,
+                "min_shear_n": v.min, "t_min_shear_s": v.t_min,
+            })
+        })
+        .collect();
+    let loss = res
+        .contact_loss
+        .map(|c| serde_json::json!({"axle": c.axle + 1, "t_s": c.t, "x_m": c.x}));
+    let mut summary = serde_json::json!({
+        "speed_kmh": speed_kmh,
+        "direction": res.direction.name(),
+        "dt_s": res.dt,
+        "steps": res.times.len().saturating_sub(1),
+        "t_exit_s": res.t_exit,
+        "y_maxmax_m": mx.deflection.value,
+        "x_maxmax_m": mx.deflection.x,
+        "t_maxmax_s": mx.deflection.t,
+        "x_max_cg_m": mx.deflection.x_cg,
+        "m_maxmax_n_m": mx.moment.value,
+        "x_m_maxmax_m": mx.moment.x,
+        "t_m_maxmax_s": mx.moment.t,
+        "x_m_max_cg_m": mx.moment.x_cg,
+        "m_sagging_max_n_m": mx.sagging.value,
+        "x_m_sagging_max_m": mx.sagging.x,
+        "t_m_sagging_max_s": mx.sagging.t,
+        "m_hogging_max_n_m": mx.hogging.value,
+        "x_m_hogging_max_m": mx.hogging.x,
+        "t_m_hogging_max_s": mx.hogging.t,
+        "y_down_max_m": sg.down.value,
+        "x_y_down_max_m": sg.down.x,
+        "t_y_down_max_s": sg.down.t,
+        "y_up_max_m": sg.up.value,
+        "x_y_up_max_m": sg.up.x,
+        "t_y_up_max_s": sg.up.t,
+        "shear_max_n": sg.shear_max.value,
+        "x_shear_max_m": sg.shear_max.x,
+        "t_shear_max_s": sg.shear_max.t,
+        "shear_min_n": sg.shear_min.value,
+        "x_shear_min_m": sg.shear_min.x,
+        "t_shear_min_s": sg.shear_min.t,
+        "contact_loss": loss,
+        "probes": probes,
+    });
+    if let Some((ys, ms)) = statics {
+        summary["static_y_maxmax_m"] = serde_json::json!(ys);
+        summary["static_m_maxmax_n_m"] = serde_json::json!(ms);
+        summary["daf_deflection"] = serde_json::json!(mx.deflection.value / ys);
+        summary["daf_moment"] = serde_json::json!(mx.moment.value / ms);
+    }
+    // ISO 2631-1 ride comfort at the seats and the body (ride.rs)
+    summary["comfort"] = match crate::results::ride::ride_comfort(res) {
+        Ok(points) => {
+            let mut o = serde_json::Map::new();
+            o.insert("from_s".into(), serde_json::json!(0.0));
+            o.insert("to_s".into(), serde_json::json!(res.t_exit));
+            for p in points {
+                o.insert(
+                    p.point.clone(),
+                    serde_json::to_value(&p).expect("serialising"),
+                );
+            }
+            serde_json::Value::Object(o)
+        }
+        Err(why) => serde_json::json!({ "skipped": why }),
+    };
+    summary
+}
+
+/// The columns of `sweep.csv`: one row per grid speed and per refinement run, ascending in speed.
+pub fn sweep_table(res: &SweepResult) -> Vec<Column<'static>> {
+    use Format::*;
+    let all = res.all_points();
+    let col = |name: &str, f: &dyn Fn(&crate::studies::sweep::SweepPoint) -> f64, format| {
+        Column::owned(name, all.iter().map(f).collect(), format)
+    };
+    vec![
+        col("speed_kmh", &|p| p.speed_kmh, Plain),
+        col("y_maxmax_m", &|p| p.maxima.deflection.value, Sci9),
+        col("x_maxmax_m", &|p| p.maxima.deflection.x, Plain),
+        col("t_maxmax_s", &|p| p.maxima.deflection.t, Fixed6),
+        col("x_max_cg_m", &|p| p.maxima.deflection.x_cg, Fixed6),
+        col("m_maxmax_n_m", &|p| p.maxima.moment.value, Sci9),
+        col("x_m_maxmax_m", &|p| p.maxima.moment.x, Plain),
+        col("t_m_maxmax_s", &|p| p.maxima.moment.t, Fixed6),
+        col("x_m_max_cg_m", &|p| p.maxima.moment.x_cg, Fixed6),
+        Column {
+            name: "tyre_lift_off_t_s".into(),
+            values: Values::Optional(
+                all.iter().map(|p| p.contact_loss.map(|c| c.t)).collect(),
+                Fixed6,
+            ),
+        },
+        col("m_sagging_max_n_m", &|p| p.maxima.sagging.value, Sci9),
+        col("m_hogging_max_n_m", &|p| p.maxima.hogging.value, Sci9),
+        Column {
+            name: "refined".into(),
+            values: Values::Bool(all.iter().map(|p| p.refined).collect()),
+        },
+        Column {
+            name: "a_w_driver_m_s2".into(),
+            values: Values::Optional(all.iter().map(|p| p.a_w_driver).collect(), Sci9),
+        },
+        Column {
+            name: "a_w_passenger_m_s2".into(),
+            values: Values::Optional(all.iter().map(|p| p.a_w_passenger).collect(), Sci9),
+        },
+    ]
+}
+
+/// The `summary.json` document of a sweep by `method` (its name, e.g. "fe").
+pub fn sweep_summary(method: &str, res: &SweepResult) -> serde_json::Value {
+    let all = res.all_points();
+    let peak = |p: &crate::results::response::Peak| serde_json::json!({"value": p.value, "x_m": p.x, "t_s": p.t, "x_cg_m": p.x_cg});
+    let at = |m: &crate::results::response::Maxima| serde_json::json!({"deflection": peak(&m.deflection), "moment": peak(&m.moment), "sagging": peak(&m.sagging), "hogging": peak(&m.hogging)});
+    // the largest sagging and hogging moments over every run, with their speeds
+    let largest = |g: fn(&crate::results::response::Maxima) -> f64| {
+        all.iter()
+            .max_by(|a, b| g(&a.maxima).total_cmp(&g(&b.maxima)))
+            .map_or((0.0, 0.0), |p| (g(&p.maxima), p.speed_kmh))
+    };
+    let (sag, sag_v) = largest(|m| m.sagging.value);
+    let (hog, hog_v) = largest(|m| m.hogging.value);
+    let end = |c: &crate::studies::sweep::Critical| c.at_range_end.map(|e| e.name());
+    serde_json::json!({
+        "method": method,
+        "speeds": res.points.len(),
+        "runs": res.runs,
+        "critical_speed_deflection_kmh": res.deflection.speed_kmh,
+        "y_maxmax_m": res.deflection.at.deflection.value,
+        "x_maxmax_m": res.deflection.at.deflection.x,
+        "t_maxmax_s": res.deflection.at.deflection.t,
+        "x_max_cg_m": res.deflection.at.deflection.x_cg,
+        "critical_speed_moment_kmh": res.moment.speed_kmh,
+        "m_maxmax_n_m": res.moment.at.moment.value,
+        "x_m_maxmax_m": res.moment.at.moment.x,
+        "t_m_maxmax_s": res.moment.at.moment.t,
+        "x_m_max_cg_m": res.moment.at.moment.x_cg,
+        "m_sagging_max_n_m": sag,
+        "speed_m_sagging_max_kmh": sag_v,
+        "m_hogging_max_n_m": hog,
+        "speed_m_hogging_max_kmh": hog_v,
+        "critical_speed_at_range_end": {"deflection": end(&res.deflection), "moment": end(&res.moment)},
+        "at_deflection_critical": at(&res.deflection.at),
+        "at_moment_critical": at(&res.moment.at),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_render_as_the_csv_cells() {
+        let t = [0.0, 0.001];
+        let cols = vec![
+            Column::borrowed("t_s", &t, Format::Fixed6),
+            Column::owned("y_m", vec![1.5e-3, -2.0], Format::Sci9),
+            Column {
+                name: "lift_s".into(),
+                values: Values::Optional(vec![None, Some(0.25)], Format::Fixed6),
+            },
+            Column {
+                name: "refined".into(),
+                values: Values::Bool(vec![false, true]),
+            },
+        ];
+        let text = String::from_utf8(csv(&cols)).unwrap();
+        assert_eq!(
+            text,
+            "t_s,y_m,lift_s,refined\n0.000000,1.500000000e-3,,false\n0.001000,-2.000000000e0,0.250000,true\n"
+        );
+        assert!(cols[2].to_f64()[0].is_nan());
+        assert_eq!(cols[3].to_f64(), vec![0.0, 1.0]);
+    }
+
+    #[test]
+    fn summary_numbers_survive_the_json_round_trip_of_a_commit() {
+        // OutputDir::commit parses summary.json and writes it again; the parse must give
+        // back every number to the bit (serde_json's float_roundtrip)
+        for x in [
+            0.012307981961110253_f64,
+            93.54850949062933,
+            2.0396e-2,
+            1.0 / 3.0,
+        ] {
+            let text = serde_json::to_string(&serde_json::json!({ "x": x })).unwrap();
+            let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            assert_eq!(v["x"].as_f64().unwrap().to_bits(), x.to_bits(), "{x}");
+        }
+    }
+}

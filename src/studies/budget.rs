@@ -1,0 +1,384 @@
+//! Before a run: estimates of its steps, memory, output size and time, checked against limits,
+//! so that a slip (`--speed 1e-6`, `after_exit = 1e16`, `modal:100000`) is refused with the
+//! numbers and the flag that lifts the limit instead of exhausting the machine.
+//!
+//! The estimates are rough (within a factor of about two); the time assumes about 1e9
+//! floating-point operations per second, calibrated on the FE loop.
+
+use crate::error::{Result, VbiError};
+use crate::model::scenario::{Method, Scenario};
+
+const GIB: f64 = (1u64 << 30) as f64;
+const MIB: f64 = (1u64 << 20) as f64;
+
+/// Above these a run is refused unless `--allow-large` is given.
+pub const MAX_MEMORY: f64 = 4.0 * GIB;
+pub const MAX_OUTPUT: f64 = 2.0 * GIB;
+pub const MAX_SECONDS: f64 = 3600.0;
+/// Above these a run gets a warning.
+pub const WARN_MEMORY: f64 = 512.0 * MIB;
+pub const WARN_OUTPUT: f64 = 256.0 * MIB;
+pub const WARN_SECONDS: f64 = 60.0;
+
+/// Floating-point operations per second assumed for the time estimate.
+const FLOPS: f64 = 1e9;
+/// Bytes per free DOF of the FE bridge: sparse M, K, C, the factor and the state vectors.
+const BYTES_PER_DOF: f64 = 1000.0;
+/// Bytes of one CSV cell as vbi formats it (`-1.234567890e-3,`).
+const CELL_BYTES: f64 = 17.0;
+
+/// What a run will take.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Estimate {
+    /// time steps, summed over the run's crossings
+    pub steps: f64,
+    /// peak memory, bytes
+    pub memory: f64,
+    /// bytes written
+    pub output: f64,
+    /// wall-clock seconds
+    pub seconds: f64,
+}
+
+impl Estimate {
+    /// Two parts run one after the other: steps, output and time add, memory is the larger.
+    pub fn then(self, o: Estimate) -> Estimate {
+        Estimate {
+            steps: self.steps + o.steps,
+            memory: self.memory.max(o.memory),
+            output: self.output + o.output,
+            seconds: self.seconds + o.seconds,
+        }
+    }
+
+    /// "5.2e4 steps, 120 MiB of memory, 80 MiB of output, about 3 s".
+    pub fn describe(&self) -> String {
+        format!(
+            "{:.2e} time steps, {} of memory, {} of output, about {}",
+            self.steps,
+            bytes(self.memory),
+            bytes(self.output),
+            duration(self.seconds)
+        )
+    }
+
+    /// `Ok(Some(warning))` above the warning limits, an error above the refusal limits unless
+    /// `allow_large` (and, even then, when the memory exceeds the machine's); `what` names the
+    /// run in the messages.
+    pub fn check(&self, what: &str, allow_large: bool) -> Result<Option<String>> {
+        let over: Vec<&str> = [
+            (self.memory > MAX_MEMORY, "memory"),
+            (self.output > MAX_OUTPUT, "output"),
+            (self.seconds > MAX_SECONDS, "time"),
+        ]
+        .iter()
+        .filter(|(o, _)| *o || !self.is_finite())
+        .map(|(_, n)| *n)
+        .collect();
+        let limits = format!(
+            "limits {} of memory, {} of output, {}",
+            bytes(MAX_MEMORY),
+            bytes(MAX_OUTPUT),
+            duration(MAX_SECONDS)
+        );
+        if let Some(total) = physical_memory() {
+            if self.memory > total || !self.memory.is_finite() {
+                return Err(VbiError::TooLarge(format!(
+                    "{what} needs an estimated {}, more than this machine's {} of memory: use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes",
+                    self.describe(),
+                    bytes(total)
+                )));
+            }
+        }
+        if !over.is_empty() && !allow_large {
+            return Err(VbiError::TooLarge(format!(
+                "{what} needs an estimated {} (over the {} limit; {limits}): pass --allow-large to run it anyway, or use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes",
+                self.describe(),
+                over.join(" and ")
+            )));
+        }
+        let warn =
+            self.memory > WARN_MEMORY || self.output > WARN_OUTPUT || self.seconds > WARN_SECONDS;
+        Ok(warn.then(|| format!("{what} is large: an estimated {}", self.describe())))
+    }
+
+    fn is_finite(&self) -> bool {
+        self.steps.is_finite()
+            && self.memory.is_finite()
+            && self.output.is_finite()
+            && self.seconds.is_finite()
+    }
+}
+
+/// Total memory of this machine from /proc/meminfo (Linux), bytes.
+fn physical_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+fn bytes(b: f64) -> String {
+    if !b.is_finite() {
+        return "unbounded".into();
+    }
+    match b {
+        b if b >= 1024.0 * GIB => format!("{:.3e} GiB", b / GIB),
+        b if b >= GIB => format!("{:.1} GiB", b / GIB),
+        b if b >= MIB => format!("{:.0} MiB", b / MIB),
+        b => format!("{:.0} kiB", (b / 1024.0).max(1.0)),
+    }
+}
+
+fn duration(s: f64) -> String {
+    if !s.is_finite() {
+        return "forever".into();
+    }
+    match s {
+        s if s >= 86400.0 * 365.0 => format!("{:.1e} years", s / (86400.0 * 365.0)),
+        s if s >= 86400.0 => format!("{:.1} days", s / 86400.0),
+        s if s >= 3600.0 => format!("{:.1} h", s / 3600.0),
+        s if s >= 60.0 => format!("{:.0} min", s / 60.0),
+        s => format!("{:.0} s", s.max(1.0)),
+    }
+}
+
+/// The sizes of a crossing that do not depend on the method.
+struct Shape {
+    /// time steps (f64: a slip can ask for more than usize holds)
+    steps: f64,
+    /// seconds simulated
+    duration: f64,
+    /// columns recorded per step, and those written to history.csv
+    recorded: f64,
+    written: f64,
+    nodes: f64,
+    axles: f64,
+}
+
+fn shape(sc: &Scenario) -> Result<Shape> {
+    let p = &sc.params;
+    let veh = sc.vehicle.build(p.gravity);
+    let mesh = &sc.bridge.mesh;
+    let t_exit = crate::model::run_params::exit_time(p, mesh.length() + veh.length())?;
+    let duration = t_exit + p.after_exit;
+    let steps = (duration / p.dt).ceil().max(1.0);
+    let (np, nv, na) = (
+        p.probes.len() as f64,
+        veh.dofs() as f64,
+        veh.axles.len() as f64,
+    );
+    Ok(Shape {
+        steps,
+        duration,
+        // times, x_front, 5 per probe, vehicle, contact, the two per-step maxima
+        recorded: 4.0 + 5.0 * np + nv + na,
+        written: 2.0 + 5.0 * np + nv + na,
+        nodes: mesh.nodes.len() as f64,
+        axles: na,
+    })
+}
+
+/// One crossing by `method`; `histories`: history.csv is written (simulate), not only kept.
+pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estimate> {
+    let s = shape(sc)?;
+    let record = (s.steps + 1.0) * s.recorded * 8.0;
+    let output = if histories {
+        (s.steps + 1.0) * s.written * CELL_BYTES + s.nodes * 5.0 * CELL_BYTES
+    } else {
+        0.0
+    };
+    let snapshots = match sc.params.snapshot_every {
+        0 => 0.0,
+        k => s.steps / k as f64 * s.nodes * 16.0,
+    };
+    let (model, ops) = match method {
+        Method::Fe => {
+            let dofs = 2.0 * s.nodes;
+            (
+                dofs * BYTES_PER_DOF,
+                s.steps * dofs * (1.0 + s.axles) * 15.0,
+            )
+        }
+        Method::Modal { modes } => {
+            let n = modes as f64;
+            // the explicit integrator's steps are bounded by the highest mode's period
+            let b = sc.bridge.mesh.sections.first();
+            let omega_max = b.map_or(0.0, |b| {
+                let beta = n * std::f64::consts::PI / sc.bridge.mesh.length();
+                (b.ei / b.mass).sqrt() * beta * beta
+            });
+            let substeps = s.steps.max(s.duration * omega_max / 3.0);
+            (
+                3.0 * n * n * 8.0 + n * s.nodes * 8.0,
+                substeps * 7.0 * (n * n * n / 6.0 + n * n * (1.0 + s.axles))
+                    + s.steps * s.nodes * n * 4.0,
+            )
+        }
+    };
+    Ok(Estimate {
+        steps: s.steps,
+        memory: model + record + snapshots + output,
+        output,
+        seconds: ops / FLOPS + output * 5e-9,
+    })
+}
+
+/// Frýba's series with `modes` terms on the crossing's time grid (validation references).
+pub fn closed_form(sc: &Scenario, modes: usize) -> Result<Estimate> {
+    let s = shape(sc)?;
+    let evals = (s.steps / 5.0 * s.nodes * 2.0 + s.steps * 2.0) * s.axles.max(1.0);
+    Ok(Estimate {
+        steps: s.steps,
+        memory: s.steps * 24.0,
+        output: 0.0,
+        seconds: evals * modes as f64 * 20.0 / FLOPS,
+    })
+}
+
+/// The quasi-static response on the crossing's time grid (one solve per step).
+pub fn quasi_static(sc: &Scenario) -> Result<Estimate> {
+    let s = shape(sc)?;
+    let dofs = 2.0 * s.nodes;
+    Ok(Estimate {
+        steps: s.steps,
+        memory: dofs * BYTES_PER_DOF + s.steps * 24.0,
+        output: 0.0,
+        seconds: s.steps * (dofs * 30.0 + s.nodes * 50.0) / FLOPS,
+    })
+}
+
+/// A sweep over `speeds` (km/h) on `threads` threads, its refinement and, with `figures`,
+/// the runs and data of the figures.
+pub fn sweep(
+    sc: &Scenario,
+    method: Method,
+    speeds: &[f64],
+    threads: usize,
+    figures: bool,
+) -> Result<Estimate> {
+    let at = |kmh: f64| -> Result<Estimate> {
+        let mut s = sc.clone();
+        s.params.speed = kmh / 3.6;
+        crossing(&s, method, false)
+    };
+    let (Some(&lo), Some(&hi)) = (
+        speeds.iter().min_by(|a, b| a.total_cmp(b)),
+        speeds.iter().max_by(|a, b| a.total_cmp(b)),
+    ) else {
+        return Ok(Estimate::default());
+    };
+    let slow = at(lo)?;
+    let mid = at(0.5 * (lo + hi))?;
+    let mut steps = 0.0;
+    let mut seconds = 0.0;
+    for &v in speeds {
+        let e = at(v)?;
+        steps += e.steps;
+        seconds += e.seconds;
+    }
+    // Brent's refinement: about 15 runs for each of the two maxima
+    steps += 30.0 * mid.steps;
+    seconds += 30.0 * mid.seconds;
+    let par = threads.clamp(1, speeds.len().max(1)) as f64;
+    let mut e = Estimate {
+        steps,
+        memory: slow.memory * par,
+        output: speeds.len() as f64 * 200.0,
+        seconds: seconds / par,
+    };
+    if figures {
+        // a few crossings with histories and snapshots, their data kept as CSV, 30-odd images
+        let mut h = sc.clone();
+        h.params.speed = lo.min(crate::report::figures::HISTORY_SPEEDS[0]) / 3.6;
+        let run = crossing(&h, method, true)?;
+        e = e.then(Estimate {
+            steps: 6.0 * run.steps,
+            memory: 3.0 * run.memory,
+            output: 3.0 * run.output + 40.0 * MIB,
+            seconds: 6.0 * run.seconds,
+        });
+    }
+    Ok(e)
+}
+
+/// The FE crossing of `sc` with its bridge refined to `elements` per span and time step `dt`,
+/// without building that mesh.
+pub fn refined_crossing(sc: &Scenario, elements: usize, spans: usize, dt: f64) -> Result<Estimate> {
+    let s = shape(sc)?;
+    let nodes = (elements * spans) as f64 + 1.0;
+    let steps = ((s.duration / dt).ceil()).max(1.0);
+    let dofs = 2.0 * nodes;
+    let record = (steps + 1.0) * s.recorded * 8.0;
+    Ok(Estimate {
+        steps,
+        memory: dofs * BYTES_PER_DOF + record,
+        output: 0.0,
+        seconds: steps * dofs * (1.0 + s.axles) * 15.0 / FLOPS,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::case::{Case, CaseSource};
+
+    /// The seed case with `run` (`key = value`) replacing that key of `[run]`.
+    fn seed_with(run: &str) -> Scenario {
+        let key = run.split('=').next().unwrap_or("").trim();
+        let text: String = crate::input::case::SEED_CASE
+            .lines()
+            .filter(|l| key.is_empty() || !l.starts_with(&format!("{key} ")))
+            .map(|l| format!("{l}\n"))
+            .collect::<String>()
+            .replace("[run]\n", &format!("[run]\n{run}\n"));
+        let case = Case::parse(&text, CaseSource::File("s.toml".into())).unwrap();
+        Scenario::from_case(&case, None).unwrap()
+    }
+
+    #[test]
+    fn the_seed_run_is_small_and_slips_are_refused_with_the_flag() {
+        let sc = seed_with("");
+        let e = crossing(&sc, Method::Fe, true).unwrap();
+        assert!(e.steps > 4000.0 && e.steps < 6000.0, "{e:?}");
+        assert_eq!(e.check("simulate", false).unwrap(), None);
+        for run in ["after_exit = 1e16", "after_exit = 1e300", "dt = 1e-9"] {
+            let e = crossing(&seed_with(run), Method::Fe, true).unwrap();
+            let msg = e.check("simulate", false).unwrap_err().to_string();
+            assert!(
+                msg.contains("--allow-large") || msg.contains("machine"),
+                "{run}: {msg}"
+            );
+        }
+        let e = crossing(&sc, Method::Modal { modes: 100_000 }, true).unwrap();
+        assert!(e.check("simulate", true).is_err() || e.seconds > MAX_SECONDS);
+        assert!(e.check("simulate", false).is_err());
+        let e = closed_form(&sc, 1_000_000_000).unwrap();
+        assert!(e.check("closed form", false).is_err());
+    }
+
+    #[test]
+    fn a_large_run_is_warned_about_and_the_flag_lifts_the_limit() {
+        let e = Estimate {
+            steps: 1e6,
+            memory: 100.0 * MIB,
+            output: 10.0 * MIB,
+            seconds: 2.0 * WARN_SECONDS,
+        };
+        assert!(e.check("run", false).unwrap().unwrap().contains("large"));
+        let big = Estimate {
+            seconds: 2.0 * MAX_SECONDS,
+            ..e
+        };
+        assert!(big.check("run", false).is_err());
+        assert!(big.check("run", true).unwrap().is_some());
+    }
+
+    #[test]
+    fn sizes_read_in_plain_units() {
+        assert_eq!(bytes(3.0 * MIB), "3 MiB");
+        assert_eq!(bytes(f64::INFINITY), "unbounded");
+        assert_eq!(duration(90.0), "2 min");
+        assert_eq!(duration(f64::INFINITY), "forever");
+    }
+}

@@ -1,0 +1,6 @@
+//! Many runs: speed sweeps, convergence studies, the validation suite and resource budgets.
+
+pub mod budget;
+pub mod convergence;
+pub mod sweep;
+pub mod validation;

@@ -1,0 +1,403 @@
+//! The seed's critical-speed search (§4, §5 steps 1–4): the paper's maxima over a speed grid,
+//! then a Brent refinement (golden section with parabolic steps) around the grid maxima of
+//! y_maxmax and M_maxmax.
+
+use crate::error::{Result, VbiError};
+use crate::model::scenario::{Method, Scenario};
+use crate::results::response::{maxima, Maxima};
+use rayon::prelude::*;
+
+/// Speed range and search settings (km/h at this edge, as in the seed's figures).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepParams {
+    pub from_kmh: f64,
+    pub to_kmh: f64,
+    pub step_kmh: f64,
+    /// width of the final bracket of the refinement, km/h
+    pub tolerance_kmh: f64,
+}
+
+impl Default for SweepParams {
+    fn default() -> Self {
+        SweepParams {
+            from_kmh: 40.0,
+            to_kmh: 120.0,
+            step_kmh: 1.0,
+            tolerance_kmh: 0.1,
+        }
+    }
+}
+
+impl SweepParams {
+    pub fn validate(&self) -> Result<()> {
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if !(ok(self.from_kmh)
+            && ok(self.to_kmh)
+            && ok(self.step_kmh)
+            && self.to_kmh > self.from_kmh)
+        {
+            return Err(VbiError::Usage(format!(
+                "speed range --from {} --to {} --step {}: expected 0 < from < to and step > 0 (km/h)",
+                self.from_kmh, self.to_kmh, self.step_kmh
+            )));
+        }
+        if (self.to_kmh - self.from_kmh) / self.step_kmh > 100_000.0 {
+            return Err(VbiError::Usage(
+                "more than 100000 speeds: use a larger --step".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// from, from + step, …, and always `to` itself (the last interval may be shorter).
+    pub fn speeds(&self) -> Vec<f64> {
+        let n = ((self.to_kmh - self.from_kmh) / self.step_kmh + 1e-9).floor() as usize;
+        let mut v: Vec<f64> = (0..=n)
+            .map(|k| self.from_kmh + k as f64 * self.step_kmh)
+            .collect();
+        // a grid point within a millionth of a step of `to` is `to`
+        let last = v.last_mut().expect("n + 1 speeds");
+        if (self.to_kmh - *last).abs() <= 1e-6 * self.step_kmh {
+            *last = self.to_kmh;
+        } else {
+            v.push(self.to_kmh);
+        }
+        v
+    }
+}
+
+/// One speed of the sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    pub speed_kmh: f64,
+    pub maxima: Maxima,
+    /// the first instant a tyre would pull on the road at this speed (the run keeps it in
+    /// contact, as the seed does, so the result is suspect from there on)
+    pub contact_loss: Option<crate::fe::coupled::ContactLoss>,
+    /// a run of the Brent refinement, not of the grid
+    pub refined: bool,
+    /// ISO 2631-1 weighted r.m.s. at the seats while the vehicle is on the bridge, m/s²
+    pub a_w_driver: Option<f64>,
+    pub a_w_passenger: Option<f64>,
+}
+
+/// Which end of the speed range a critical speed sits on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RangeEnd {
+    Lower,
+    Upper,
+}
+
+impl RangeEnd {
+    pub fn name(&self) -> &'static str {
+        match self {
+            RangeEnd::Lower => "lower",
+            RangeEnd::Upper => "upper",
+        }
+    }
+}
+
+/// The refined maximum of one quantity over speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Critical {
+    pub speed_kmh: f64,
+    pub at: Maxima,
+    /// `Some` when the maximum lies at an end of the range (within the refinement's tolerance):
+    /// then it bounds the critical speed rather than locating it
+    pub at_range_end: Option<RangeEnd>,
+}
+
+#[derive(Debug, Clone)]
+pub struct SweepResult {
+    /// the grid speeds, ascending
+    pub points: Vec<SweepPoint>,
+    /// the runs of both refinements, in the order they were made
+    pub refinements: Vec<SweepPoint>,
+    pub deflection: Critical,
+    pub moment: Critical,
+    pub runs: usize,
+}
+
+impl SweepResult {
+    /// Grid and refinement runs together, ascending in speed, each speed once.
+    pub fn all_points(&self) -> Vec<SweepPoint> {
+        let mut all: Vec<SweepPoint> = self
+            .points
+            .iter()
+            .chain(&self.refinements)
+            .copied()
+            .collect();
+        all.sort_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh));
+        // both refinements may try the same speed (and the grid comes first)
+        all.dedup_by(|a, b| a.speed_kmh == b.speed_kmh);
+        all
+    }
+
+    pub fn from_kmh(&self) -> f64 {
+        self.points.first().map_or(0.0, |p| p.speed_kmh)
+    }
+
+    pub fn to_kmh(&self) -> f64 {
+        self.points.last().map_or(0.0, |p| p.speed_kmh)
+    }
+}
+
+/// Maxima of one crossing at `kmh`.
+pub fn evaluate(sc: &Scenario, method: Method, kmh: f64) -> Result<SweepPoint> {
+    let mut s = sc.clone();
+    s.params.speed = kmh / 3.6;
+    s.params.histories = false;
+    let mut r = s.run_with(method)?;
+    // only the seats are rated in a sweep (the filter costs about 2 ms a point and run)
+    r.comfort_points
+        .retain(|c| c.name == "driver" || c.name == "passenger");
+    let rated = crate::results::ride::ride_comfort(&r).unwrap_or_default();
+    Ok(SweepPoint {
+        speed_kmh: kmh,
+        maxima: maxima(&r),
+        contact_loss: r.contact_loss,
+        refined: false,
+        a_w_driver: crate::results::ride::a_w(&rated, "driver"),
+        a_w_passenger: crate::results::ride::a_w(&rated, "passenger"),
+    })
+}
+
+/// Brent's method (golden section with parabolic steps; Brent, *Algorithms for Minimization
+/// without Derivatives*, 1973, ch. 5) for the maximum of `f` on [a, b], started from the grid
+/// point `x0` whose value `f0` is known, until the bracket around the best point is ~`tol` wide.
+fn brent_max(
+    mut f: impl FnMut(f64) -> Result<(f64, Maxima)>,
+    mut a: f64,
+    mut b: f64,
+    x0: (f64, f64, Maxima),
+    tol: f64,
+) -> Result<(f64, Maxima, usize)> {
+    const CGOLD: f64 = 0.381_966_011_250_105;
+    let (mut x, fx0, mut mx) = x0;
+    // minimise g = −f
+    let (mut w, mut v) = (x, x);
+    let (mut fx, mut fw, mut fv) = (-fx0, -fx0, -fx0);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    let tol1 = 0.25 * tol;
+    let mut runs = 0;
+    loop {
+        let xm = 0.5 * (a + b);
+        if (x - xm).abs() <= 2.0 * tol1 - 0.5 * (b - a) || runs > 60 {
+            return Ok((x, mx, runs));
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let e_old = e;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < 2.0 * tol1 || b - u < 2.0 * tol1 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let (fu_pos, mu) = f(u)?;
+        let fu = -fu_pos;
+        runs += 1;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx, mx) = (u, fu, mu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+}
+
+/// Run the sweep in parallel over speeds, then refine both critical speeds (in parallel).
+pub fn sweep(
+    sc: &Scenario,
+    method: Method,
+    params: &SweepParams,
+    progress: &(dyn Fn() + Sync),
+) -> Result<SweepResult> {
+    params.validate()?;
+    let speeds = params.speeds();
+    let points: Vec<SweepPoint> = speeds
+        .par_iter()
+        .map(|&v| {
+            let p = evaluate(sc, method, v);
+            progress();
+            p
+        })
+        .collect::<Result<_>>()?;
+    let (lo_end, hi_end) = (params.from_kmh, params.to_kmh);
+    let end_of = |v: f64| {
+        if v - lo_end <= params.tolerance_kmh {
+            Some(RangeEnd::Lower)
+        } else if hi_end - v <= params.tolerance_kmh {
+            Some(RangeEnd::Upper)
+        } else {
+            None
+        }
+    };
+    let refine = |value: fn(&Maxima) -> f64| -> Result<(Critical, Vec<SweepPoint>)> {
+        let (k, _) = points
+            .iter()
+            .enumerate()
+            .max_by(|a, b| value(&a.1.maxima).total_cmp(&value(&b.1.maxima)))
+            .expect("at least one speed");
+        let grid = Critical {
+            speed_kmh: points[k].speed_kmh,
+            at: points[k].maxima,
+            at_range_end: end_of(points[k].speed_kmh),
+        };
+        let lo = points[k.saturating_sub(1)].speed_kmh;
+        let hi = points[(k + 1).min(points.len() - 1)].speed_kmh;
+        if hi - lo <= params.tolerance_kmh {
+            return Ok((grid, vec![]));
+        }
+        let start = (
+            points[k].speed_kmh,
+            value(&points[k].maxima),
+            points[k].maxima,
+        );
+        let mut runs = Vec::new();
+        let (v, at, _) = brent_max(
+            |v| {
+                let p = evaluate(sc, method, v)?;
+                runs.push(SweepPoint { refined: true, ..p });
+                Ok((value(&p.maxima), p.maxima))
+            },
+            lo,
+            hi,
+            start,
+            params.tolerance_kmh,
+        )?;
+        // the refinement must not lose to the grid point it started from
+        Ok(if value(&at) >= value(&points[k].maxima) {
+            (
+                Critical {
+                    speed_kmh: v,
+                    at,
+                    at_range_end: end_of(v),
+                },
+                runs,
+            )
+        } else {
+            (grid, runs)
+        })
+    };
+    let (d, m) = rayon::join(
+        || refine(|m| m.deflection.value),
+        || refine(|m| m.moment.value),
+    );
+    let ((deflection, rd), (moment, rm)) = (d?, m?);
+    let mut refinements = rd;
+    refinements.extend(rm);
+    Ok(SweepResult {
+        runs: points.len() + refinements.len(),
+        points,
+        refinements,
+        deflection,
+        moment,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brent_finds_smooth_and_kinked_peaks() {
+        let zero = crate::results::response::Peak {
+            value: 0.0,
+            x: 0.0,
+            t: 0.0,
+            x_cg: 0.0,
+        };
+        let dummy = Maxima {
+            deflection: zero,
+            moment: zero,
+            sagging: zero,
+            hogging: zero,
+        };
+        // a parabola is found by the first parabolic step, a kinked peak by the golden steps
+        let f = |v: f64| -(v - 91.23f64).powi(2);
+        let (v, _, runs) = brent_max(
+            |v| Ok((f(v), dummy)),
+            90.0,
+            92.0,
+            (91.0, f(91.0), dummy),
+            0.01,
+        )
+        .unwrap();
+        assert!((v - 91.23).abs() < 0.01, "{v}");
+        assert!(runs < 12, "{runs}");
+        let g = |v: f64| -(v - 90.37f64).abs();
+        let (v, _, runs) = brent_max(
+            |v| Ok((g(v), dummy)),
+            89.0,
+            91.0,
+            (90.0, g(90.0), dummy),
+            0.01,
+        )
+        .unwrap();
+        assert!((v - 90.37).abs() < 0.01, "{v}");
+        assert!(runs < 30, "{runs}");
+    }
+
+    #[test]
+    fn speed_grid_includes_both_ends() {
+        let s = SweepParams::default().speeds();
+        assert_eq!(s.len(), 81);
+        assert_eq!((s[0], s[80]), (40.0, 120.0));
+        // a step that does not divide the range: `to` still ends it (it stopped at 117)
+        let p = SweepParams {
+            step_kmh: 7.0,
+            ..Default::default()
+        };
+        let s = p.speeds();
+        assert_eq!(s.len(), 13);
+        assert_eq!((s[11], s[12]), (117.0, 120.0));
+        // and a step that does divide it in floating point adds no sliver
+        let p = SweepParams {
+            from_kmh: 0.1,
+            to_kmh: 0.7,
+            step_kmh: 0.1,
+            ..Default::default()
+        };
+        let s = p.speeds();
+        assert_eq!(s.len(), 7, "{s:?}");
+        assert_eq!(s[6], 0.7);
+    }
+}
