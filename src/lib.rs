@@ -21,6 +21,10 @@ pub use fe::assembly::BridgeSystem;
 pub use fe::coupled::simulate;
 pub use fe::factor::SpdFactor;
 pub use fe::modes::ModeParams;
+/// Effective matrices factorised so far in this process (tests: a sweep factorises once).
+#[doc(hidden)]
+pub use fe::prepared::factorisations;
+pub use fe::prepared::PreparedBridge;
 pub use input::case::{Case, CaseSource, MAX_ELEMENTS, SEED_CASE};
 pub use modal::dopri::DopriParams;
 pub use modal::integrator::{simulate_modal, ModalBasis};

@@ -105,9 +105,35 @@ enum Kind {
     Sparse(Box<SparseLlt>),
 }
 
+/// A copy of the factor with its own solve scratch (so runs sharing one factorisation can
+/// solve in parallel).
+impl Clone for SpdFactor {
+    fn clone(&self) -> Self {
+        let kind = match &self.kind {
+            Kind::Band(b) => Kind::Band(b.clone()),
+            Kind::Sparse(s) => {
+                let req = s
+                    .symbolic
+                    .solve_in_place_scratch::<f64>(self.max_cols, Par::Seq);
+                Kind::Sparse(Box::new(SparseLlt {
+                    symbolic: s.symbolic.clone(),
+                    l_values: s.l_values.clone(),
+                    mem: MemBuffer::new(req),
+                }))
+            }
+        };
+        SpdFactor {
+            kind,
+            n: self.n,
+            max_cols: self.max_cols,
+        }
+    }
+}
+
 /// faer's factor with its solve scratch.
 struct SparseLlt {
-    symbolic: SymbolicCholesky<usize>,
+    /// shared by the copies of one factor (`Clone`)
+    symbolic: std::sync::Arc<SymbolicCholesky<usize>>,
     l_values: Vec<f64>,
     mem: MemBuffer,
 }
@@ -245,7 +271,7 @@ impl SpdFactor {
             })?;
         Ok(SpdFactor {
             kind: Kind::Sparse(Box::new(SparseLlt {
-                symbolic,
+                symbolic: std::sync::Arc::new(symbolic),
                 l_values,
                 mem,
             })),

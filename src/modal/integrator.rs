@@ -11,13 +11,15 @@
 //! φᵢ(ξ) (eq. 13); a rigid mass adds m φᵢφₖ to the mass matrix and its convective terms (eq. 4).
 
 use crate::error::{Result, VbiError};
-use crate::fe::coupled::{exit_time, ContactLoss, RunParams, RunResult};
 use crate::modal::dopri::{Dopri, DopriParams};
 use crate::modal::eigenfunctions::{ModeFamily, ModeShape};
 use crate::model::mesh::Mesh;
 use crate::model::road::Road;
+use crate::model::run_params::{exit_time, RunParams};
 use crate::model::support::Support;
-use crate::model::vehicle::{Contact, VehicleSystem};
+use crate::model::vehicle::{Axle, Contact, VehicleSystem};
+use crate::results::recorder::{ProbeSample, Recorder, VehicleSample};
+use crate::results::run_result::RunResult;
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
@@ -144,14 +146,201 @@ pub fn simulate_modal(
     params.validate()?;
     let n = basis.modes;
     let nv = vehicle.dofs();
-    let na = vehicle.axles.len();
     let len = basis.length;
-    let x0 = basis.x0;
     crate::model::run_params::check_resolution(params, len)?;
     let t_exit = exit_time(params, len + vehicle.length())?;
     let steps = ((t_exit + params.after_exit) / params.dt - 1e-9)
         .ceil()
         .max(1.0) as usize;
+    let mut rhs = right_hand_side(basis, vehicle, road, params)?;
+    // breakpoints: each axle entering and leaving the deck (the D stages of eq. 21)
+    let mut breaks: Vec<f64> = Vec::new();
+    for ax in &vehicle.axles {
+        for d in [ax.offset, ax.offset + len] {
+            let t = exit_time(params, d).unwrap_or(f64::INFINITY);
+            if t > 0.0 && t.is_finite() {
+                breaks.push(t);
+            }
+        }
+    }
+    breaks.sort_by(f64::total_cmp);
+
+    // grid and probes
+    let nodes = mesh.envelope_points(params.envelope_spacing);
+    let table = |x: &f64| {
+        (1..=n)
+            .map(|i| basis.shape(i, *x))
+            .collect::<Vec<[f64; 4]>>()
+    };
+    let grid: Vec<Vec<[f64; 4]>> = nodes.iter().map(table).collect();
+    let probe_tab: Vec<Vec<[f64; 4]>> = params.probes.iter().map(table).collect();
+    let mut rec = Recorder::new(params, vehicle, &nodes, steps, 0, t_exit);
+    let mut forces = vec![0.0; vehicle.axles.len()];
+    let mut shapes = vec![[0.0f64; 4]; n];
+    let dim = 2 * (n + nv);
+    let mut x = vec![0.0; dim];
+    let mut dx = vec![0.0; dim];
+    let mut integ = Dopri::new(dim, dopri);
+    let ei = basis.ei;
+    let mut t = 0.0;
+    let mut bi = 0;
+    rhs(0.0, &x, &mut dx);
+    for step in 0..=steps {
+        crate::progress::step(step);
+        let t_out = step as f64 * params.dt;
+        while bi < breaks.len() && breaks[bi] < t_out - 1e-12 {
+            integ.advance(&mut rhs, t, breaks[bi], &mut x)?;
+            t = breaks[bi];
+            integ.reset();
+            bi += 1;
+        }
+        if t_out > t {
+            integ.advance(&mut rhs, t, t_out, &mut x)?;
+            t = t_out;
+        }
+        if step > 0 {
+            dx.copy_from_slice(integ.last_derivative());
+        }
+        let (q, rest) = x.split_at(n);
+        let (z, rest) = rest.split_at(nv);
+        let (qd, zd) = rest.split_at(n);
+        let state = ModalState {
+            q,
+            qd,
+            qdd: &dx[n + nv..2 * n + nv],
+            z,
+            zd,
+        };
+        for (k, tab) in probe_tab.iter().enumerate() {
+            let dot = |c: usize, v: &[f64]| tab.iter().zip(v).map(|(p, qk)| p[c] * qk).sum::<f64>();
+            rec.probes[k] = ProbeSample {
+                w: dot(0, q),
+                m: -ei * dot(2, q),
+                v: -ei * dot(3, q),
+                velocity: dot(0, qd),
+                acceleration: dot(0, state.qdd),
+            };
+        }
+        for (a, ax) in vehicle.axles.iter().enumerate() {
+            let xa = axle_x(basis, params, t, ax.offset);
+            let f = contact_force(basis, road, params, ax, t, xa, &state, &mut shapes);
+            forces[a] = f;
+            rec.contact_force(a, t, xa, f);
+        }
+        for (i, tab) in grid.iter().enumerate() {
+            rec.field_w[i] = tab.iter().zip(q).map(|(p, qk)| p[0] * qk).sum();
+            rec.field_m[i] = -ei * tab.iter().zip(q).map(|(p, qk)| p[2] * qk).sum::<f64>();
+            rec.field_v[i] = -ei * tab.iter().zip(q).map(|(p, qk)| p[3] * qk).sum::<f64>();
+        }
+        let sample = VehicleSample {
+            z,
+            zd,
+            // z̈ from the state's derivative (the ODE's right-hand side at this instant)
+            zdd: &dx[2 * n + nv..],
+            forces: &forces,
+        };
+        let x_front = axle_x(basis, params, t, 0.0);
+        rec.record(step, t, x_front, sample).map_err(|i| {
+            let what = match q.iter().position(|v| !v.is_finite()) {
+                Some(k) => format!("the amplitude of mode {}", k + 1),
+                None => rec
+                    .result()
+                    .nonfinite_vehicle_dof(z)
+                    .unwrap_or_else(|| format!("the field at x = {} m", rec.result().nodes[i])),
+            };
+            VbiError::Numerical(format!(
+                "modal state became non-finite at step {step} (t = {t:.6} s), first at {what}"
+            ))
+        })?;
+    }
+    Ok(rec.finish())
+}
+
+/// Deck coordinate at time t of the axle `offset` metres behind the front axle.
+fn axle_x(basis: &ModalBasis, params: &RunParams, t: f64, offset: f64) -> f64 {
+    let x0 = basis.x0;
+    params
+        .direction
+        .position(x0, x0 + basis.length, params.travelled(t), offset)
+}
+
+fn on_deck(basis: &ModalBasis, x: f64) -> bool {
+    x >= basis.x0 && x <= basis.x0 + basis.length
+}
+
+/// Modal amplitudes, their rates and the vehicle state of one instant.
+struct ModalState<'s> {
+    q: &'s [f64],
+    qd: &'s [f64],
+    qdd: &'s [f64],
+    z: &'s [f64],
+    zd: &'s [f64],
+}
+
+/// The contact force (compressive positive) of axle `ax` at deck coordinate `xa`; `shapes` is
+/// scratch for the modes there.
+#[allow(clippy::too_many_arguments)]
+fn contact_force(
+    basis: &ModalBasis,
+    road: &Road,
+    params: &RunParams,
+    ax: &Axle,
+    t: f64,
+    xa: f64,
+    s: &ModalState<'_>,
+    shapes: &mut [[f64; 4]],
+) -> f64 {
+    let (v, acc) = (params.velocity_x(t), params.acceleration_x());
+    let conv = params.convective;
+    let cv = if conv { v } else { 0.0 };
+    let on = on_deck(basis, xa) && t > 0.0;
+    let [r, r1, r2] = if on {
+        road.at(xa - basis.x0, basis.length)
+    } else {
+        [0.0; 3]
+    };
+    for (i, p) in shapes.iter_mut().enumerate() {
+        *p = if on { basis.shape(i + 1, xa) } else { [0.0; 4] };
+    }
+    let dot = |c: usize, vv: &[f64]| shapes.iter().zip(vv).map(|(p, qk)| p[c] * qk).sum::<f64>();
+    let (q, qd, qdd) = (s.q, s.qd, s.qdd);
+    ax.static_load
+        + match ax.contact {
+            Contact::Force => 0.0,
+            Contact::Tyre {
+                dof,
+                stiffness,
+                damping,
+            } => {
+                stiffness * (dot(0, q) + r - s.z[dof])
+                    + damping
+                        * (dot(0, qd) + cv * dot(1, q) + if on { v * r1 } else { 0.0 } - s.zd[dof])
+            }
+            Contact::Rigid { mass } if on => {
+                let ca = if conv { acc } else { 0.0 };
+                mass * (dot(0, qdd)
+                    + 2.0 * cv * dot(1, qd)
+                    + cv * cv * dot(2, q)
+                    + ca * dot(1, q)
+                    + v * v * r2
+                    + acc * r1)
+            }
+            Contact::Rigid { .. } => 0.0,
+        }
+}
+
+/// The right-hand side of the first-order system x = (q, z, q̇, ż) of eqs. 13–20, with its
+/// scratch.
+fn right_hand_side<'a>(
+    basis: &'a ModalBasis,
+    vehicle: &'a VehicleSystem,
+    road: &'a Road,
+    params: &'a RunParams,
+) -> Result<impl FnMut(f64, &[f64], &mut [f64]) + 'a> {
+    let n = basis.modes;
+    let nv = vehicle.dofs();
+    let na = vehicle.axles.len();
+    let (len, x0) = (basis.length, basis.x0);
     let mv_inv = if nv > 0 {
         vehicle
             .mass
@@ -162,21 +351,13 @@ pub fn simulate_modal(
         DMatrix::zeros(0, 0)
     };
     let omega2: Vec<f64> = (1..=n).map(|i| basis.omega2(i)).collect();
-    // axle positions, velocity and acceleration along +x (signed by the direction)
-    let axle_x = |t: f64, offset: f64| {
-        params
-            .direction
-            .position(x0, x0 + len, params.travelled(t), offset)
-    };
     let conv = params.convective;
-    let on_deck = |x: f64| x >= x0 && x <= x0 + len;
-
     // per-evaluation scratch
     let mut phi = vec![[0.0f64; 4]; n * na];
     let mut fq = vec![0.0; n];
     let mut fv = vec![0.0; nv];
     let mut mq = DMatrix::<f64>::zeros(n, n);
-    let mut rhs = |t: f64, x: &[f64], dx: &mut [f64]| {
+    Ok(move |t: f64, x: &[f64], dx: &mut [f64]| {
         let (q, rest) = x.split_at(n);
         let (z, rest) = rest.split_at(nv);
         let (qd, zd) = rest.split_at(n);
@@ -193,8 +374,8 @@ pub fn simulate_modal(
         }
         let mut rigid = false;
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = axle_x(t, ax.offset);
-            if !on_deck(xa) {
+            let xa = axle_x(basis, params, t, ax.offset);
+            if !on_deck(basis, xa) {
                 continue;
             }
             let ph = &mut phi[a * n..(a + 1) * n];
@@ -238,32 +419,8 @@ pub fn simulate_modal(
         }
         dx[..n + nv].copy_from_slice(&x[n + nv..]);
         if rigid {
-            mq.fill(0.0);
-            for i in 0..n {
-                mq[(i, i)] = basis.rho;
-            }
-            for (a, ax) in vehicle.axles.iter().enumerate() {
-                if let Contact::Rigid { mass } = ax.contact {
-                    if on_deck(axle_x(t, ax.offset)) {
-                        let ph = &phi[a * n..(a + 1) * n];
-                        for i in 0..n {
-                            for k in 0..n {
-                                mq[(i, k)] += mass * ph[i][0] * ph[k][0];
-                            }
-                        }
-                    }
-                }
-            }
-            let sol = mq
-                .clone()
-                .cholesky()
-                .map(|c| c.solve(&nalgebra::DVector::from_column_slice(&fq)));
-            match sol {
-                Some(s) => dx[n + nv..2 * n + nv].copy_from_slice(s.as_slice()),
-                None => dx[n + nv..2 * n + nv]
-                    .iter_mut()
-                    .for_each(|v| *v = f64::NAN),
-            }
+            let qdd = &mut dx[n + nv..2 * n + nv];
+            rigid_accelerations(basis, vehicle, params, t, &phi, &fq, &mut mq, qdd);
         } else {
             for i in 0..n {
                 dx[n + nv + i] = fq[i] / basis.rho;
@@ -272,141 +429,44 @@ pub fn simulate_modal(
         for i in 0..nv {
             dx[2 * n + nv + i] = (0..nv).map(|j| mv_inv[(i, j)] * fv[j]).sum();
         }
-    };
+    })
+}
 
-    // breakpoints: each axle entering and leaving the deck (the D stages of eq. 21)
-    let mut breaks: Vec<f64> = Vec::new();
-    for ax in &vehicle.axles {
-        for d in [ax.offset, ax.offset + len] {
-            let t = exit_time(params, d).unwrap_or(f64::INFINITY);
-            if t > 0.0 && t.is_finite() {
-                breaks.push(t);
+/// q̈ from (ρ I + Σ m φ φᵀ) q̈ = f with the rigid masses on the deck at t (NaN when singular).
+#[allow(clippy::too_many_arguments)]
+fn rigid_accelerations(
+    basis: &ModalBasis,
+    vehicle: &VehicleSystem,
+    params: &RunParams,
+    t: f64,
+    phi: &[[f64; 4]],
+    fq: &[f64],
+    mq: &mut DMatrix<f64>,
+    qdd: &mut [f64],
+) {
+    let n = basis.modes;
+    mq.fill(0.0);
+    for i in 0..n {
+        mq[(i, i)] = basis.rho;
+    }
+    for (a, ax) in vehicle.axles.iter().enumerate() {
+        if let Contact::Rigid { mass } = ax.contact {
+            if on_deck(basis, axle_x(basis, params, t, ax.offset)) {
+                let ph = &phi[a * n..(a + 1) * n];
+                for i in 0..n {
+                    for k in 0..n {
+                        mq[(i, k)] += mass * ph[i][0] * ph[k][0];
+                    }
+                }
             }
         }
     }
-    breaks.sort_by(f64::total_cmp);
-
-    // grid and probes
-    let nodes = mesh.envelope_points(params.envelope_spacing);
-    let grid: Vec<Vec<[f64; 4]>> = nodes
-        .iter()
-        .map(|&x| (1..=n).map(|i| basis.shape(i, x)).collect())
-        .collect();
-    let probe_tab: Vec<Vec<[f64; 4]>> = params
-        .probes
-        .iter()
-        .map(|&x| (1..=n).map(|i| basis.shape(i, x)).collect())
-        .collect();
-    let np = params.probes.len();
-    let mut res = RunResult::empty(params, vehicle, &nodes, steps, 0, t_exit);
-    let mut field_w = vec![0.0; nodes.len()];
-    let mut field_m = vec![0.0; nodes.len()];
-    let mut field_v = vec![0.0; nodes.len()];
-    let dim = 2 * (n + nv);
-    let mut x = vec![0.0; dim];
-    let mut dx = vec![0.0; dim];
-    let mut integ = Dopri::new(dim, dopri);
-    let ei = basis.ei;
-    let mut t = 0.0;
-    let mut bi = 0;
-    rhs(0.0, &x, &mut dx);
-    for step in 0..=steps {
-        crate::progress::step(step);
-        let t_out = step as f64 * params.dt;
-        while bi < breaks.len() && breaks[bi] < t_out - 1e-12 {
-            integ.advance(&mut rhs, t, breaks[bi], &mut x)?;
-            t = breaks[bi];
-            integ.reset();
-            bi += 1;
-        }
-        if t_out > t {
-            integ.advance(&mut rhs, t, t_out, &mut x)?;
-            t = t_out;
-        }
-        if step > 0 {
-            dx.copy_from_slice(integ.last_derivative());
-        }
-        let (q, rest) = x.split_at(n);
-        let (z, rest) = rest.split_at(nv);
-        let (qd, zd) = rest.split_at(n);
-        let qdd = &dx[n + nv..2 * n + nv];
-        res.times.push(t);
-        res.x_front.push(axle_x(t, 0.0));
-        for k in 0..np {
-            let tab = &probe_tab[k];
-            let dot = |c: usize, v: &[f64]| tab.iter().zip(v).map(|(p, qk)| p[c] * qk).sum::<f64>();
-            res.probe_deflection[k].push(dot(0, q));
-            res.probe_velocity[k].push(dot(0, qd));
-            res.probe_acceleration[k].push(dot(0, qdd));
-            res.probe_moment[k].push(-ei * dot(2, q));
-            res.probe_shear[k].push(-ei * dot(3, q));
-        }
-        for (k, zk) in z.iter().enumerate() {
-            res.vehicle[k].push(*zk);
-            res.vehicle_velocity[k].push(zd[k]);
-            // z̈ from the state's derivative (the ODE's right-hand side at this instant)
-            res.vehicle_acceleration[k].push(dx[2 * n + nv + k]);
-        }
-        let (v, acc) = (params.velocity_x(t), params.acceleration_x());
-        let cv = if conv { v } else { 0.0 };
-        for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = axle_x(t, ax.offset);
-            let on = on_deck(xa) && t > 0.0;
-            let [r, r1, r2] = if on { road.at(xa - x0, len) } else { [0.0; 3] };
-            let shapes: Vec<[f64; 4]> = if on {
-                (1..=n).map(|i| basis.shape(i, xa)).collect()
-            } else {
-                vec![[0.0; 4]; n]
-            };
-            let dot =
-                |c: usize, vv: &[f64]| shapes.iter().zip(vv).map(|(p, qk)| p[c] * qk).sum::<f64>();
-            let f = ax.static_load
-                + match ax.contact {
-                    Contact::Force => 0.0,
-                    Contact::Tyre {
-                        dof,
-                        stiffness,
-                        damping,
-                    } => {
-                        stiffness * (dot(0, q) + r - z[dof])
-                            + damping
-                                * (dot(0, qd) + cv * dot(1, q) + if on { v * r1 } else { 0.0 }
-                                    - zd[dof])
-                    }
-                    Contact::Rigid { mass } if on => {
-                        let ca = if conv { acc } else { 0.0 };
-                        mass * (dot(0, qdd)
-                            + 2.0 * cv * dot(1, qd)
-                            + cv * cv * dot(2, q)
-                            + ca * dot(1, q)
-                            + v * v * r2
-                            + acc * r1)
-                    }
-                    Contact::Rigid { .. } => 0.0,
-                };
-            res.contact_force[a].push(f);
-            if f < 0.0 && res.contact_loss.is_none() {
-                res.contact_loss = Some(ContactLoss { axle: a, t, x: xa });
-            }
-        }
-        for (i, tab) in grid.iter().enumerate() {
-            field_w[i] = tab.iter().zip(q).map(|(p, qk)| p[0] * qk).sum();
-            field_m[i] = -ei * tab.iter().zip(q).map(|(p, qk)| p[2] * qk).sum::<f64>();
-            field_v[i] = -ei * tab.iter().zip(q).map(|(p, qk)| p[3] * qk).sum::<f64>();
-        }
-        let snapshot = params.snapshot_every > 0 && step.is_multiple_of(params.snapshot_every);
-        res.record_fields(t, &field_w, &field_m, &field_v, snapshot)
-            .map_err(|i| {
-                let what = match q.iter().position(|v| !v.is_finite()) {
-                    Some(k) => format!("the amplitude of mode {}", k + 1),
-                    None => res
-                        .nonfinite_vehicle_dof(z)
-                        .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i])),
-                };
-                VbiError::Numerical(format!(
-                    "modal state became non-finite at step {step} (t = {t:.6} s), first at {what}"
-                ))
-            })?;
+    let sol = mq
+        .clone()
+        .cholesky()
+        .map(|c| c.solve(&nalgebra::DVector::from_column_slice(fq)));
+    match sol {
+        Some(s) => qdd.copy_from_slice(s.as_slice()),
+        None => qdd.iter_mut().for_each(|v| *v = f64::NAN),
     }
-    Ok(res)
 }

@@ -360,31 +360,4 @@ impl Scenario {
             warnings,
         })
     }
-
-    /// Run the crossing with the chosen method.
-    pub fn run_with(&self, method: Method) -> Result<crate::fe::coupled::RunResult> {
-        match method {
-            Method::Fe => self.run(),
-            Method::Modal { modes } => {
-                let basis =
-                    crate::modal::integrator::ModalBasis::for_mesh(&self.bridge.mesh, modes)?;
-                let veh = self.vehicle.build(self.params.gravity);
-                crate::modal::integrator::simulate_modal(
-                    &self.bridge.mesh,
-                    &basis,
-                    &veh,
-                    &self.road,
-                    &self.params,
-                    Default::default(),
-                )
-            }
-        }
-    }
-
-    /// Assemble and run the crossing with finite elements.
-    pub fn run(&self) -> Result<crate::fe::coupled::RunResult> {
-        let sys = self.bridge.assemble()?;
-        let veh = self.vehicle.build(self.params.gravity);
-        crate::fe::coupled::simulate(&self.bridge.mesh, &sys, &veh, &self.road, &self.params)
-    }
 }

@@ -1,8 +1,7 @@
 //! What a crossing records: probe and vehicle histories, envelopes, the seed's maxima over x per
 //! step, field snapshots, contact loss. Shared by the FE and the modal paths.
 
-use crate::model::run_params::{Direction, RunParams};
-use crate::model::vehicle::VehicleSystem;
+use crate::model::run_params::Direction;
 
 /// First instant a tyre would pull on the road (the seed's onset of separation, §2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,122 +106,10 @@ pub struct RunResult {
 }
 
 impl RunResult {
-    /// Buffers for a run of `steps` steps with envelopes at `points`, sized up front so the time
-    /// loop never reallocates them.
-    pub fn empty(
-        params: &RunParams,
-        vehicle: &VehicleSystem,
-        points: &[f64],
-        steps: usize,
-        snapshots: usize,
-        t_exit: f64,
-    ) -> RunResult {
-        let cap = steps + 1;
-        let series = |k: usize| {
-            (0..k)
-                .map(|_| Vec::with_capacity(cap))
-                .collect::<Vec<Vec<f64>>>()
-        };
-        let np = params.probes.len();
-        RunResult {
-            times: Vec::with_capacity(cap),
-            x_front: Vec::with_capacity(cap),
-            probes: params.probes.clone(),
-            probe_deflection: series(np),
-            probe_velocity: series(np),
-            probe_acceleration: series(np),
-            probe_moment: series(np),
-            probe_shear: series(np),
-            vehicle: series(vehicle.dofs()),
-            vehicle_velocity: series(vehicle.dofs()),
-            vehicle_acceleration: series(vehicle.dofs()),
-            vehicle_names: vehicle.dof_names.clone(),
-            comfort_points: vehicle.comfort_points.clone(),
-            contact_force: series(vehicle.axles.len()),
-            nodes: points.to_vec(),
-            max_abs_deflection: vec![0.0; points.len()],
-            t_deflection: vec![0.0; points.len()],
-            max_abs_moment: vec![0.0; points.len()],
-            t_moment: vec![0.0; points.len()],
-            deflection_range: vec![Extremes::default(); points.len()],
-            moment_range: vec![Extremes::default(); points.len()],
-            shear_range: vec![Extremes::default(); points.len()],
-            deflection_max_x: Vec::with_capacity(cap),
-            moment_max_x: Vec::with_capacity(cap),
-            energy: Vec::with_capacity(if params.record_energy { cap } else { 0 }),
-            snapshot_times: Vec::with_capacity(snapshots),
-            snapshot_deflection: (0..snapshots)
-                .map(|_| Vec::with_capacity(points.len()))
-                .collect(),
-            snapshot_moment: (0..snapshots)
-                .map(|_| Vec::with_capacity(points.len()))
-                .collect(),
-            contact_loss: None,
-            t_exit,
-            cg_offset: params.direction.sign() * vehicle.cg_offset,
-            direction: params.direction,
-            dt: params.dt,
-        }
-    }
-}
-
-impl RunResult {
     /// "the vehicle's <name>" for the first non-finite entry of the vehicle state `z`.
     pub fn nonfinite_vehicle_dof(&self, z: &[f64]) -> Option<String> {
         z.iter()
             .position(|v| !v.is_finite())
             .map(|k| format!("the vehicle's {}", self.vehicle_names[k]))
-    }
-
-    /// Fold one instant's fields (deflection `w`, moment `m`, shear `v` at the envelope points)
-    /// into the envelopes, the seed's y_max^x(t) and M_max^x(t), and, when `snapshot`, the kept
-    /// fields. Err(i) names the first point whose value is not finite.
-    pub fn record_fields(
-        &mut self,
-        t: f64,
-        w: &[f64],
-        m: &[f64],
-        v: &[f64],
-        snapshot: bool,
-    ) -> std::result::Result<(), usize> {
-        let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
-        for i in 0..w.len() {
-            let (wa, ma) = (w[i].abs(), m[i].abs());
-            if !(wa.is_finite() && ma.is_finite() && v[i].is_finite()) {
-                return Err(i);
-            }
-            self.deflection_range[i].add(t, w[i]);
-            self.moment_range[i].add(t, m[i]);
-            self.shear_range[i].add(t, v[i]);
-            if wa > self.max_abs_deflection[i] {
-                self.max_abs_deflection[i] = wa;
-                self.t_deflection[i] = t;
-            }
-            if ma > self.max_abs_moment[i] {
-                self.max_abs_moment[i] = ma;
-                self.t_moment[i] = t;
-            }
-            if wa > ymax {
-                (ymax, yx) = (wa, self.nodes[i]);
-            }
-            if ma > mmax {
-                (mmax, mx) = (ma, self.nodes[i]);
-            }
-        }
-        self.deflection_max_x.push((ymax, yx));
-        self.moment_max_x.push((mmax, mx));
-        if snapshot {
-            let k = self.snapshot_times.len();
-            self.snapshot_times.push(t);
-            // buffers sized up front by `empty` are filled in place; otherwise they grow here
-            if k < self.snapshot_deflection.len() {
-                self.snapshot_deflection[k].extend_from_slice(w);
-                self.snapshot_moment[k].extend_from_slice(m);
-            } else {
-                self.snapshot_deflection.push(w.to_vec());
-                self.snapshot_moment.push(m.to_vec());
-            }
-        }
-        Ok(())
     }
 }

@@ -2,5 +2,6 @@
 
 pub mod budget;
 pub mod convergence;
+pub mod run;
 pub mod sweep;
 pub mod validation;

@@ -3,6 +3,7 @@
 //! y_maxmax and M_maxmax.
 
 use crate::error::{Result, VbiError};
+use crate::fe::prepared::PreparedBridge;
 use crate::model::scenario::{Method, Scenario};
 use crate::results::response::{maxima, Maxima};
 use rayon::prelude::*;
@@ -144,10 +145,28 @@ impl SweepResult {
 
 /// Maxima of one crossing at `kmh`.
 pub fn evaluate(sc: &Scenario, method: Method, kmh: f64) -> Result<SweepPoint> {
+    evaluate_on(sc, None, method, kmh)
+}
+
+/// The scenario as a sweep runs it: no histories (the envelopes suffice).
+fn sweep_scenario(sc: &Scenario) -> Scenario {
+    let mut s = sc.clone();
+    s.params.histories = false;
+    s
+}
+
+/// Maxima of one crossing at `kmh` of the sweep's scenario (`sweep_scenario`), on its
+/// prepared bridge when given.
+fn evaluate_on(
+    sc: &Scenario,
+    prepared: Option<&PreparedBridge<'_>>,
+    method: Method,
+    kmh: f64,
+) -> Result<SweepPoint> {
     let mut s = sc.clone();
     s.params.speed = kmh / 3.6;
     s.params.histories = false;
-    let mut r = s.run_with(method)?;
+    let mut r = s.run_on(prepared, method)?;
     // only the seats are rated in a sweep (the filter costs about 2 ms a point and run)
     r.comfort_points
         .retain(|c| c.name == "driver" || c.name == "passenger");
@@ -251,11 +270,19 @@ pub fn sweep(
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
     params.validate()?;
+    // the bridge is assembled and its effective matrix factorised once for every speed
+    let sc = &sweep_scenario(sc);
+    let sys = match method {
+        Method::Fe => Some(sc.bridge.assemble()?),
+        Method::Modal { .. } => None,
+    };
+    let prepared = sys.as_ref().map(|s| sc.prepare(s)).transpose()?;
+    let prep = prepared.as_ref();
     let speeds = params.speeds();
     let points: Vec<SweepPoint> = speeds
         .par_iter()
         .map(|&v| {
-            let p = evaluate(sc, method, v);
+            let p = evaluate_on(sc, prep, method, v);
             progress();
             p
         })
@@ -294,7 +321,7 @@ pub fn sweep(
         let mut runs = Vec::new();
         let (v, at, _) = brent_max(
             |v| {
-                let p = evaluate(sc, method, v)?;
+                let p = evaluate_on(sc, prep, method, v)?;
                 runs.push(SweepPoint { refined: true, ..p });
                 Ok((value(&p.maxima), p.maxima))
             },

@@ -1,0 +1,100 @@
+//! A bridge prepared for crossings at any speed: the assembled system, the factor of the
+//! Newmark effective matrix A = K + a0 M + a1 C (a0, a1 depend on dt, β, γ only, so every
+//! speed shares it) and the static solver's measure of the factor's round-off, which decides
+//! the iterative refinement. Built once per sweep and shared by every speed and thread.
+
+use crate::error::{Result, VbiError};
+use crate::fe::assembly::BridgeSystem;
+use crate::fe::factor::SpdFactor;
+use crate::fe::newmark::Newmark;
+use crate::fe::statics::StaticSolver;
+use crate::model::mesh::Mesh;
+use crate::model::run_params::RunParams;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Refine each step when one unrefined static solve of the bridge is wrong by more than this:
+/// the factor's round-off acts on the slow modes as a fixed error of K, so the dynamic
+/// response inherits about that relative error (measured; `validation/fine-meshes.md`).
+pub const REFINE_ABOVE: f64 = 1e-9;
+
+/// Factorisations of an effective matrix made by `PreparedBridge::new` in this process.
+static FACTORISATIONS: AtomicUsize = AtomicUsize::new(0);
+
+/// How many effective matrices this process has factorised (for tests: a sweep makes one).
+pub fn factorisations() -> usize {
+    FACTORISATIONS.load(Ordering::Relaxed)
+}
+
+/// The bridge side of every crossing with the same dt, β, γ and refinement setting.
+#[derive(Debug)]
+pub struct PreparedBridge<'a> {
+    pub mesh: &'a Mesh,
+    pub sys: &'a BridgeSystem,
+    pub nm: Newmark,
+    /// A = K + a0 M + a1 C, factorised; each run solves with its own copy of the scratch
+    factor: SpdFactor,
+    /// refine each step's solve (`RunParams::refine`, or decided from the static solver)
+    pub refine: bool,
+    refine_setting: Option<bool>,
+}
+
+impl<'a> PreparedBridge<'a> {
+    /// Factorise A for runs with `params`' dt, β and γ; `columns` right-hand sides are solved
+    /// at once (1 + the number of axles).
+    pub fn new(
+        mesh: &'a Mesh,
+        sys: &'a BridgeSystem,
+        params: &RunParams,
+        columns: usize,
+    ) -> Result<PreparedBridge<'a>> {
+        let nm = Newmark::new(params.beta, params.gamma, params.dt)?;
+        let a_vals = sys.combine(&[(1.0, &sys.k), (nm.a0, &sys.m), (nm.a1, &sys.c)]);
+        FACTORISATIONS.fetch_add(1, Ordering::Relaxed);
+        let factor = SpdFactor::with_columns(sys, &a_vals, columns).map_err(|e| {
+            VbiError::Numerical(format!(
+                "the effective bridge matrix K + a0 M + a1 C is not positive definite {}",
+                e.explain(mesh, sys)
+            ))
+        })?;
+        // iterative refinement, where the bridge's round-off would show (StaticSolver)
+        let refine = match params.refine {
+            Some(r) => r,
+            // a bridge free to move as a rigid body has no static solution to measure it on
+            None if mesh.rigid_body_mode().is_some() => false,
+            None => StaticSolver::new(mesh, sys)?.contraction > REFINE_ABOVE,
+        };
+        Ok(PreparedBridge {
+            mesh,
+            sys,
+            nm,
+            factor,
+            refine,
+            refine_setting: params.refine,
+        })
+    }
+
+    /// A copy of the factor for one run (its own solve scratch), after checking that the run
+    /// uses the time step, Newmark parameters and refinement setting it was prepared for.
+    pub fn factor_for(&self, params: &RunParams) -> Result<SpdFactor> {
+        let nm = Newmark::new(params.beta, params.gamma, params.dt)?;
+        if nm != self.nm || params.refine != self.refine_setting {
+            return Err(VbiError::Usage(format!(
+                "the bridge was prepared for dt = {} s, beta = {}, gamma = {}, not for this run's dt = {} s, beta = {}, gamma = {}",
+                self.nm.dt, self.nm.beta, self.nm.gamma, params.dt, params.beta, params.gamma
+            )));
+        }
+        Ok(self.factor.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn assert_sync<T: Sync>() {}
+
+    #[test]
+    fn a_prepared_bridge_can_be_shared_by_threads() {
+        assert_sync::<PreparedBridge<'_>>();
+    }
+}

@@ -1,0 +1,194 @@
+//! Reading the FE field where the recorder wants it: probes and envelope points through the
+//! element interpolation, or on a node from element equilibrium (`recovery.rs`).
+
+use crate::error::{Result, VbiError};
+use crate::fe::assembly::BridgeSystem;
+use crate::fe::element;
+use crate::fe::recovery::{PointLoad, Recovery};
+use crate::model::mesh::Mesh;
+use crate::model::run_params::RunParams;
+use crate::results::recorder::{ProbeSample, Recorder};
+
+/// One element's share of a probe reading: padded DOFs, N for w, −EI N''/count for M,
+/// −EI N'''/count for the shear V = dM/dx, 1/count.
+type ProbePart = (usize, [usize; 4], [f64; 4], [f64; 4], [f64; 4], f64);
+
+/// Where a probe reads the field: elements, weights on their DOFs for w and for w''.
+#[derive(Debug, Clone)]
+pub struct Probe {
+    parts: Vec<ProbePart>,
+    /// the node the probe sits on: its moment and shear come from element equilibrium
+    node: Option<usize>,
+}
+
+impl Probe {
+    pub fn new(mesh: &Mesh, sys: &BridgeSystem, x: f64) -> Option<Probe> {
+        let loc = mesh.locate(x)?;
+        let pad = sys.size();
+        let mut elems = vec![(loc.element, loc.s)];
+        // on an interior node the moment is averaged between the two elements (curvature jumps)
+        let node = mesh
+            .nodes
+            .iter()
+            .position(|&xn| (xn - x).abs() <= 1e-12 * mesh.length().max(1.0));
+        if let Some(i) = node {
+            elems.clear();
+            if i > 0 {
+                elems.push((i - 1, 1.0));
+            }
+            if i < mesh.nodes.len() - 1 {
+                elems.push((i, 0.0));
+            }
+        }
+        let w = 1.0 / elems.len() as f64;
+        let parts = elems
+            .into_iter()
+            .map(|(e, s)| {
+                let sh = element::shape(s, mesh.element_length(e));
+                let ei = mesh.sections[e].ei;
+                let v3 = element::third_derivative(mesh.element_length(e)).map(|v| -ei * v * w);
+                (
+                    e,
+                    sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
+                    sh.n,
+                    sh.ddn.map(|v| -ei * v * w),
+                    v3,
+                    w,
+                )
+            })
+            .collect();
+        Some(Probe { parts, node })
+    }
+
+    /// (deflection, moment, shear), the last two from the nodal recovery on a node.
+    #[inline]
+    pub fn read_with(&self, u: &[f64], moment: &[f64], shear: &[f64]) -> (f64, f64, f64) {
+        let (w, m, v) = self.read(u);
+        match self.node {
+            Some(i) => (w, moment[i], shear[i]),
+            None => (w, m, v),
+        }
+    }
+
+    /// (deflection, bending moment, shear force) at the probe.
+    #[inline]
+    pub fn read(&self, u: &[f64]) -> (f64, f64, f64) {
+        let (mut w, mut m, mut v) = (0.0, 0.0, 0.0);
+        for (_, d, n, b, c, f) in &self.parts {
+            let mut ww = 0.0;
+            for k in 0..4 {
+                ww += n[k] * u[d[k]];
+                m += b[k] * u[d[k]];
+                v += c[k] * u[d[k]];
+            }
+            w += f * ww;
+        }
+        (w, m, v)
+    }
+}
+
+/// The probes, the envelope grid and the nodal recovery of one FE run, with their scratch.
+#[derive(Debug)]
+pub struct FeSampler {
+    probes: Vec<Probe>,
+    /// envelope points off the nodes (empty: the envelope is at the nodes)
+    grid: Vec<Probe>,
+    recovery: Recovery,
+    node_moment: Vec<f64>,
+    node_shear: Vec<f64>,
+    /// the padded deflection DOF of every node
+    node_w: Vec<usize>,
+    /// the envelope points
+    pub points: Vec<f64>,
+    histories: bool,
+}
+
+impl FeSampler {
+    pub fn new(mesh: &Mesh, sys: &BridgeSystem, params: &RunParams) -> Result<FeSampler> {
+        let probes: Vec<Probe> = params
+            .probes
+            .iter()
+            .map(|&x| {
+                Probe::new(mesh, sys, x).ok_or_else(|| {
+                    VbiError::input(
+                        "",
+                        "run.probes",
+                        format!(
+                            "probe at {x} m is off the bridge ({} m to {} m)",
+                            mesh.start(),
+                            mesh.end()
+                        ),
+                    )
+                })
+            })
+            .collect::<Result<_>>()?;
+        // envelope points: the nodes (values from the recovery) or points read through the
+        // element interpolation (`Mesh::envelope_points`)
+        let points = mesh.envelope_points(params.envelope_spacing);
+        let grid: Vec<Probe> = if points.len() != mesh.nodes.len() {
+            points
+                .iter()
+                .map(|&x| Probe::new(mesh, sys, x).expect("grid points lie on the mesh"))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let n = sys.size();
+        Ok(FeSampler {
+            probes,
+            grid,
+            recovery: Recovery::new(mesh, sys),
+            node_moment: vec![0.0; mesh.nodes.len()],
+            node_shear: vec![0.0; mesh.nodes.len()],
+            node_w: sys
+                .dofs
+                .node_dofs
+                .iter()
+                .map(|d| d[0].unwrap_or(n))
+                .collect(),
+            points,
+            histories: params.histories,
+        })
+    }
+
+    /// Read the padded state (y, ẏ, ÿ) under the instant's point `loads` into the recorder's
+    /// probe and field buffers. Allocates nothing.
+    pub fn sample(
+        &mut self,
+        rec: &mut Recorder,
+        y: &[f64],
+        yd: &[f64],
+        ydd: &[f64],
+        loads: &[PointLoad],
+    ) {
+        let (nm, ns) = (&mut self.node_moment, &mut self.node_shear);
+        // nodal moments and shears from element equilibrium (recovery.rs)
+        self.recovery.nodal(y, Some((yd, ydd)), loads, nm, ns);
+        if self.histories {
+            for (p, s) in self.probes.iter().zip(rec.probes.iter_mut()) {
+                let (w, m, v) = p.read_with(y, nm, ns);
+                *s = ProbeSample {
+                    w,
+                    m,
+                    v,
+                    velocity: p.read(yd).0,
+                    acceleration: p.read(ydd).0,
+                };
+            }
+        }
+        if self.grid.is_empty() {
+            for i in 0..self.node_w.len() {
+                rec.field_w[i] = y[self.node_w[i]];
+                rec.field_m[i] = nm[i];
+            }
+            rec.field_v.copy_from_slice(ns);
+        } else {
+            for (i, p) in self.grid.iter().enumerate() {
+                let (w, m, v) = p.read_with(y, nm, ns);
+                rec.field_w[i] = w;
+                rec.field_m[i] = m;
+                rec.field_v[i] = v;
+            }
+        }
+    }
+}

@@ -1,0 +1,226 @@
+//! The one recorder of a crossing, shared by the FE and the modal loops: each loop reads its
+//! field into the recorder's buffers (probes, envelope points) and hands over the vehicle
+//! state and the contact forces; the recorder keeps the histories, envelopes, the seed's
+//! maxima over x per step (§5 step 2), snapshots, energy and contact loss. A new output
+//! quantity is added here once.
+
+use crate::model::run_params::RunParams;
+use crate::model::vehicle::VehicleSystem;
+use crate::results::run_result::{ContactLoss, Extremes, RunResult};
+
+/// One probe's reading at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ProbeSample {
+    /// deflection w, m
+    pub w: f64,
+    /// bending moment M = −EI w'', N m
+    pub m: f64,
+    /// shear V = dM/dx, N
+    pub v: f64,
+    /// ẇ, m/s
+    pub velocity: f64,
+    /// ẅ, m/s²
+    pub acceleration: f64,
+}
+
+/// The vehicle state and contact forces of one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct VehicleSample<'s> {
+    pub z: &'s [f64],
+    pub zd: &'s [f64],
+    pub zdd: &'s [f64],
+    /// per axle, compressive positive, N
+    pub forces: &'s [f64],
+}
+
+/// Records one crossing into a `RunResult` whose buffers are sized up front, so the time loop
+/// never reallocates them.
+#[derive(Debug)]
+pub struct Recorder {
+    res: RunResult,
+    histories: bool,
+    snapshot_every: usize,
+    /// the probes' readings of the instant, filled by the loop before `record`
+    pub probes: Vec<ProbeSample>,
+    /// deflection, moment and shear at the envelope points, filled by the loop before `record`
+    pub field_w: Vec<f64>,
+    pub field_m: Vec<f64>,
+    pub field_v: Vec<f64>,
+}
+
+impl Recorder {
+    /// Buffers for a run of `steps` steps with envelopes at `points` and `snapshots` kept
+    /// fields.
+    pub fn new(
+        params: &RunParams,
+        vehicle: &VehicleSystem,
+        points: &[f64],
+        steps: usize,
+        snapshots: usize,
+        t_exit: f64,
+    ) -> Recorder {
+        let cap = steps + 1;
+        let series = |k: usize| {
+            (0..k)
+                .map(|_| Vec::with_capacity(cap))
+                .collect::<Vec<Vec<f64>>>()
+        };
+        let np = params.probes.len();
+        let nv = vehicle.dofs();
+        let res = RunResult {
+            times: Vec::with_capacity(cap),
+            x_front: Vec::with_capacity(cap),
+            probes: params.probes.clone(),
+            probe_deflection: series(np),
+            probe_velocity: series(np),
+            probe_acceleration: series(np),
+            probe_moment: series(np),
+            probe_shear: series(np),
+            vehicle: series(nv),
+            vehicle_velocity: series(nv),
+            vehicle_acceleration: series(nv),
+            vehicle_names: vehicle.dof_names.clone(),
+            comfort_points: vehicle.comfort_points.clone(),
+            contact_force: series(vehicle.axles.len()),
+            nodes: points.to_vec(),
+            max_abs_deflection: vec![0.0; points.len()],
+            t_deflection: vec![0.0; points.len()],
+            max_abs_moment: vec![0.0; points.len()],
+            t_moment: vec![0.0; points.len()],
+            deflection_range: vec![Extremes::default(); points.len()],
+            moment_range: vec![Extremes::default(); points.len()],
+            shear_range: vec![Extremes::default(); points.len()],
+            deflection_max_x: Vec::with_capacity(cap),
+            moment_max_x: Vec::with_capacity(cap),
+            energy: Vec::with_capacity(if params.record_energy { cap } else { 0 }),
+            snapshot_times: Vec::with_capacity(snapshots),
+            snapshot_deflection: (0..snapshots)
+                .map(|_| Vec::with_capacity(points.len()))
+                .collect(),
+            snapshot_moment: (0..snapshots)
+                .map(|_| Vec::with_capacity(points.len()))
+                .collect(),
+            contact_loss: None,
+            t_exit,
+            cg_offset: params.direction.sign() * vehicle.cg_offset,
+            direction: params.direction,
+            dt: params.dt,
+        };
+        Recorder {
+            res,
+            histories: params.histories,
+            snapshot_every: params.snapshot_every,
+            probes: vec![ProbeSample::default(); np],
+            field_w: vec![0.0; points.len()],
+            field_m: vec![0.0; points.len()],
+            field_v: vec![0.0; points.len()],
+        }
+    }
+
+    /// What has been recorded so far (for error messages).
+    pub fn result(&self) -> &RunResult {
+        &self.res
+    }
+
+    /// Keep step `step` at time `t`: the front axle at `x_front`, the probe and field buffers
+    /// as filled by the loop, the vehicle's state and contact forces. The probe, vehicle and
+    /// contact histories are kept with `RunParams::histories`, the vehicle's accelerations
+    /// always (ride comfort needs them). Err(i) names the first envelope point whose value is
+    /// not finite.
+    pub fn record(
+        &mut self,
+        step: usize,
+        t: f64,
+        x_front: f64,
+        vehicle: VehicleSample<'_>,
+    ) -> std::result::Result<(), usize> {
+        let res = &mut self.res;
+        res.times.push(t);
+        res.x_front.push(x_front);
+        if self.histories {
+            for (k, p) in self.probes.iter().enumerate() {
+                res.probe_deflection[k].push(p.w);
+                res.probe_moment[k].push(p.m);
+                res.probe_shear[k].push(p.v);
+                res.probe_velocity[k].push(p.velocity);
+                res.probe_acceleration[k].push(p.acceleration);
+            }
+            for (k, v) in vehicle.z.iter().enumerate() {
+                res.vehicle[k].push(*v);
+                res.vehicle_velocity[k].push(vehicle.zd[k]);
+            }
+            for (k, f) in vehicle.forces.iter().enumerate() {
+                res.contact_force[k].push(*f);
+            }
+        }
+        for (k, a) in vehicle.zdd.iter().enumerate() {
+            res.vehicle_acceleration[k].push(*a);
+        }
+        let snapshot = self.snapshot_every > 0 && step.is_multiple_of(self.snapshot_every);
+        self.record_fields(t, snapshot)
+    }
+
+    /// The first instant an axle's contact force `f` is tensile, at deck coordinate `x`.
+    #[inline]
+    pub fn contact_force(&mut self, axle: usize, t: f64, x: f64, f: f64) {
+        if f < 0.0 && self.res.contact_loss.is_none() {
+            self.res.contact_loss = Some(ContactLoss { axle, t, x });
+        }
+    }
+
+    /// The bridge's mechanical energy of the instant.
+    #[inline]
+    pub fn energy(&mut self, e: f64) {
+        self.res.energy.push(e);
+    }
+
+    pub fn finish(self) -> RunResult {
+        self.res
+    }
+
+    /// Fold the instant's fields into the envelopes, the seed's y_max^x(t) and M_max^x(t),
+    /// and, when `snapshot`, the kept fields.
+    fn record_fields(&mut self, t: f64, snapshot: bool) -> std::result::Result<(), usize> {
+        let (w, m, v) = (&self.field_w, &self.field_m, &self.field_v);
+        let res = &mut self.res;
+        let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
+        for i in 0..w.len() {
+            let (wa, ma) = (w[i].abs(), m[i].abs());
+            if !(wa.is_finite() && ma.is_finite() && v[i].is_finite()) {
+                return Err(i);
+            }
+            res.deflection_range[i].add(t, w[i]);
+            res.moment_range[i].add(t, m[i]);
+            res.shear_range[i].add(t, v[i]);
+            if wa > res.max_abs_deflection[i] {
+                res.max_abs_deflection[i] = wa;
+                res.t_deflection[i] = t;
+            }
+            if ma > res.max_abs_moment[i] {
+                res.max_abs_moment[i] = ma;
+                res.t_moment[i] = t;
+            }
+            if wa > ymax {
+                (ymax, yx) = (wa, res.nodes[i]);
+            }
+            if ma > mmax {
+                (mmax, mx) = (ma, res.nodes[i]);
+            }
+        }
+        res.deflection_max_x.push((ymax, yx));
+        res.moment_max_x.push((mmax, mx));
+        if snapshot {
+            let k = res.snapshot_times.len();
+            res.snapshot_times.push(t);
+            // buffers sized up front are filled in place; otherwise they grow here
+            if k < res.snapshot_deflection.len() {
+                res.snapshot_deflection[k].extend_from_slice(w);
+                res.snapshot_moment[k].extend_from_slice(m);
+            } else {
+                res.snapshot_deflection.push(w.to_vec());
+                res.snapshot_moment.push(m.to_vec());
+            }
+        }
+        Ok(())
+    }
+}

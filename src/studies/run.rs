@@ -1,0 +1,66 @@
+//! One crossing of a scenario by the chosen method: finite elements (`fe::coupled`) or the
+//! seed's modal method (`modal::integrator`), on a bridge prepared once or for this run.
+
+use crate::error::Result;
+use crate::fe::assembly::BridgeSystem;
+use crate::fe::prepared::PreparedBridge;
+use crate::modal::integrator::{simulate_modal, ModalBasis};
+use crate::model::scenario::{Method, Scenario};
+use crate::results::run_result::RunResult;
+
+impl Scenario {
+    /// Run the crossing with the chosen method.
+    pub fn run_with(&self, method: Method) -> Result<RunResult> {
+        self.run_on(None, method)
+    }
+
+    /// Assemble and run the crossing with finite elements.
+    pub fn run(&self) -> Result<RunResult> {
+        self.run_on(None, Method::Fe)
+    }
+
+    /// Run the crossing; an FE run uses `prepared` when given (built for this scenario's
+    /// bridge and settings, see `prepare`).
+    pub fn run_on(
+        &self,
+        prepared: Option<&PreparedBridge<'_>>,
+        method: Method,
+    ) -> Result<RunResult> {
+        let veh = self.vehicle.build(self.params.gravity);
+        match method {
+            Method::Fe => match prepared {
+                Some(prep) => {
+                    crate::fe::coupled::simulate_prepared(prep, &veh, &self.road, &self.params)
+                }
+                None => {
+                    let sys = self.bridge.assemble()?;
+                    crate::fe::coupled::simulate(
+                        &self.bridge.mesh,
+                        &sys,
+                        &veh,
+                        &self.road,
+                        &self.params,
+                    )
+                }
+            },
+            Method::Modal { modes } => {
+                let basis = ModalBasis::for_mesh(&self.bridge.mesh, modes)?;
+                simulate_modal(
+                    &self.bridge.mesh,
+                    &basis,
+                    &veh,
+                    &self.road,
+                    &self.params,
+                    Default::default(),
+                )
+            }
+        }
+    }
+
+    /// The bridge prepared for this scenario's runs (at any speed): `sys` is its assembled
+    /// system (`assemble`).
+    pub fn prepare<'a>(&'a self, sys: &'a BridgeSystem) -> Result<PreparedBridge<'a>> {
+        let axles = self.vehicle.build(self.params.gravity).axles.len();
+        PreparedBridge::new(&self.bridge.mesh, sys, &self.params, 1 + axles)
+    }
+}
