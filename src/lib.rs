@@ -18,7 +18,7 @@ mod studies;
 // The API: the types a study is built from, and the function families by name.
 pub use error::{Result, VbiError, EXIT_INTERRUPTED};
 pub use fe::assembly::BridgeSystem;
-pub use fe::coupled::simulate;
+pub use fe::coupled::{simulate, simulate_prepared};
 pub use fe::factor::SpdFactor;
 pub use fe::modes::ModeParams;
 /// Effective matrices factorised so far in this process (tests: a sweep factorises once).
@@ -27,13 +27,14 @@ pub use fe::prepared::factorisations;
 pub use fe::prepared::PreparedBridge;
 pub use input::case::{Case, CaseSource, MAX_ELEMENTS, SEED_CASE};
 pub use modal::dopri::DopriParams;
-pub use modal::integrator::{simulate_modal, ModalBasis};
+pub use modal::integrator::{simulate_modal, simulate_modal_traffic, ModalBasis};
 pub use model::direction::Direction;
 pub use model::mesh::{Mesh, Section};
 pub use model::road::Road;
 pub use model::run_params::RunParams;
 pub use model::scenario::{fastest_mode, BridgeModel, Method, Scenario};
 pub use model::support::Support;
+pub use model::traffic::{Placement, Traffic};
 pub use model::vehicle::{
     self, AxleTrain, HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle,
 };

@@ -11,6 +11,7 @@ use crate::fe::stepper::Stepper;
 use crate::model::mesh::Mesh;
 use crate::model::road::Road;
 pub use crate::model::run_params::{exit_time, RunParams};
+use crate::model::traffic::Traffic;
 use crate::model::vehicle::VehicleSystem;
 use crate::results::recorder::{Recorder, VehicleSample};
 pub use crate::results::run_result::{ContactLoss, RunResult};
@@ -23,38 +24,40 @@ pub fn simulate(
     road: &Road,
     params: &RunParams,
 ) -> Result<RunResult> {
-    check(mesh, vehicle, params)?;
+    let traffic = Traffic::single(vehicle, params.direction);
+    check(mesh, &traffic, params)?;
     let prep = PreparedBridge::new(mesh, sys, params, 1 + vehicle.axles.len())?;
-    simulate_prepared(&prep, vehicle, road, params)
+    simulate_prepared(&prep, &traffic, road, params)
 }
 
 /// The run's settings, resolution and exit; returns the number of steps.
-fn check(mesh: &Mesh, vehicle: &VehicleSystem, params: &RunParams) -> Result<(f64, usize)> {
+fn check(mesh: &Mesh, traffic: &Traffic, params: &RunParams) -> Result<(f64, usize)> {
     params.validate()?;
     let deck = mesh.length();
     crate::model::run_params::check_resolution(params, deck)?;
-    let t_exit = exit_time(params, deck + vehicle.length())?;
+    let t_exit = traffic.exit_time(params, deck)?;
     let steps = ((t_exit + params.after_exit) / params.dt - 1e-9)
         .ceil()
         .max(1.0) as usize;
     Ok((t_exit, steps))
 }
 
-/// Run one crossing on a prepared bridge (shared by the runs of a sweep).
+/// Run one crossing of `traffic` (one or several vehicles) on a prepared bridge (shared by
+/// the runs of a sweep).
 pub fn simulate_prepared(
     prep: &PreparedBridge<'_>,
-    vehicle: &VehicleSystem,
+    traffic: &Traffic,
     road: &Road,
     params: &RunParams,
 ) -> Result<RunResult> {
     let mesh = prep.mesh;
-    let (t_exit, steps) = check(mesh, vehicle, params)?;
-    let mut stepper = Stepper::new(prep, vehicle, road, params)?;
+    let (t_exit, steps) = check(mesh, traffic, params)?;
+    let mut stepper = Stepper::new(prep, traffic, road, params)?;
     let mut sampler = FeSampler::new(mesh, prep.sys, params)?;
     let n_snap = steps
         .checked_div(params.snapshot_every)
         .map_or(0, |k| k + 1);
-    let mut rec = Recorder::new(params, vehicle, &sampler.points, steps, n_snap, t_exit);
+    let mut rec = Recorder::new(params, traffic, &sampler.points, steps, n_snap, t_exit);
     if params.record_energy {
         // the bridge starts at rest
         rec.energy(0.0);
@@ -64,8 +67,8 @@ pub fn simulate_prepared(
         crate::progress::step(step);
         stepper.step(step)?;
         let t = step as f64 * params.dt;
-        for (a, ax) in vehicle.axles.iter().enumerate() {
-            rec.contact_force(a, t, stepper.axle_x(t, ax.offset), stepper.forces[a]);
+        for a in 0..stepper.forces.len() {
+            rec.contact_force(a, t, stepper.axle_x(t, a), stepper.forces[a]);
         }
         if params.record_energy {
             rec.energy(stepper.energy());
@@ -91,7 +94,7 @@ fn record(
         zdd: &s.zdd,
         forces: &s.forces,
     };
-    rec.record(step, t, s.axle_x(t, 0.0), sample)
+    rec.record(step, t, s.front_x(t), sample)
         .map_err(|i| nonfinite(prep, s, rec, i, step, t))
 }
 

@@ -6,7 +6,6 @@ use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::contact::ContactPoint;
 use crate::fe::factor::SpdFactor;
-use crate::model::direction::Direction;
 use crate::model::mesh::Mesh;
 use crate::model::vehicle::{Contact, VehicleSystem};
 use nalgebra::DMatrix;
@@ -53,14 +52,15 @@ pub fn initial_acceleration(
     mesh: &Mesh,
     sys: &BridgeSystem,
     vehicle: &VehicleSystem,
-    direction: Direction,
+    x_of: impl Fn(usize) -> f64,
     ydd: &mut [f64],
 ) -> Result<()> {
     let n = sys.size();
     let mut f = vec![0.0; n];
     let mut rigid: Vec<(ContactPoint, f64)> = Vec::new();
-    for ax in &vehicle.axles {
-        let x = direction.position(mesh.start(), mesh.end(), 0.0, ax.offset);
+    for (a, ax) in vehicle.axles.iter().enumerate() {
+        // the axle's deck coordinate at t = 0
+        let x = x_of(a);
         if let Some(c) = ContactPoint::at(mesh, &sys.dofs, x) {
             for k in 0..4 {
                 if c.dofs[k] < n {

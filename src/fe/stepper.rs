@@ -17,12 +17,14 @@ use crate::fe::prepared::PreparedBridge;
 use crate::fe::recovery::PointLoad;
 use crate::model::road::{Road, RoadValue};
 use crate::model::run_params::RunParams;
+use crate::model::traffic::Traffic;
 use crate::model::vehicle::{Contact, VehicleSystem};
 use nalgebra::DMatrix;
 
 /// The state of a crossing and the scratch of its steps.
 pub struct Stepper<'a> {
     prep: &'a PreparedBridge<'a>,
+    traffic: &'a Traffic,
     vehicle: &'a VehicleSystem,
     road: &'a Road,
     params: &'a RunParams,
@@ -68,11 +70,11 @@ impl<'a> Stepper<'a> {
     /// carries its static load), the consistent initial bridge acceleration.
     pub fn new(
         prep: &'a PreparedBridge<'a>,
-        vehicle: &'a VehicleSystem,
+        traffic: &'a Traffic,
         road: &'a Road,
         params: &'a RunParams,
     ) -> Result<Stepper<'a>> {
-        let (mesh, sys) = (prep.mesh, prep.sys);
+        let (mesh, sys, vehicle) = (prep.mesh, prep.sys, &traffic.system);
         let factor = prep.factor_for(params)?;
         let nm = prep.nm;
         let (n, nv, na) = (sys.size(), vehicle.dofs(), vehicle.axles.len());
@@ -87,6 +89,7 @@ impl<'a> Stepper<'a> {
         };
         let mut s = Stepper {
             prep,
+            traffic,
             vehicle,
             road,
             params,
@@ -122,9 +125,9 @@ impl<'a> Stepper<'a> {
             zres: vec![0.0; nv],
             dz: vec![0.0; nv],
         };
-        initial_acceleration(mesh, sys, vehicle, params.direction, &mut s.ydd)?;
-        for (a, ax) in vehicle.axles.iter().enumerate() {
-            let x = s.axle_x(0.0, ax.offset);
+        let x_start: Vec<f64> = (0..na).map(|a| s.axle_x(0.0, a)).collect();
+        initial_acceleration(mesh, sys, vehicle, |a| x_start[a], &mut s.ydd)?;
+        for (a, &x) in x_start.iter().enumerate() {
             if let Some(c) = ContactPoint::at(mesh, &sys.dofs, x) {
                 s.loads.push(PointLoad {
                     element: c.element,
@@ -136,14 +139,21 @@ impl<'a> Stepper<'a> {
         Ok(s)
     }
 
-    /// Deck coordinate at time t of the axle `offset` metres behind the front axle.
+    /// Deck coordinate of axle `a` at time t.
     #[inline]
-    pub fn axle_x(&self, t: f64, offset: f64) -> f64 {
+    pub fn axle_x(&self, t: f64, a: usize) -> f64 {
         let mesh = self.prep.mesh;
-        let u = self.params.travelled(t);
-        self.params
-            .direction
-            .position(mesh.start(), mesh.end(), u, offset)
+        let offset = self.vehicle.axles[a].offset;
+        self.traffic
+            .placement(a)
+            .position(self.params, mesh.start(), mesh.end(), t, offset)
+    }
+
+    /// Deck coordinate of the first vehicle's front axle at time t.
+    #[inline]
+    pub fn front_x(&self, t: f64) -> f64 {
+        let mesh = self.prep.mesh;
+        self.traffic.placements[0].position(self.params, mesh.start(), mesh.end(), t, 0.0)
     }
 
     /// Advance from step − 1 to `step` (t = step dt). Allocates nothing.
@@ -239,15 +249,15 @@ impl<'a> Stepper<'a> {
     /// known force on the vehicle.
     fn contact_terms(&mut self, t: f64) {
         let (mesh, sys, p, nm, n) = (self.prep.mesh, self.prep.sys, self.params, self.nm, self.n);
-        let (x0, deck) = (mesh.start(), mesh.length());
-        // velocity and acceleration along +x (eqs. 3–4 differentiate along the deck)
-        let (v, acc) = (p.velocity_x(t), p.acceleration_x());
-        let conv = if p.convective { v } else { 0.0 };
-        let (u, x_end) = (p.travelled(t), mesh.end());
+        let (x0, deck, x_end) = (mesh.start(), mesh.length(), mesh.end());
         let tm = &mut self.terms;
         tm.active.clear();
         for (a, ax) in self.vehicle.axles.iter().enumerate() {
-            let x = p.direction.position(x0, x_end, u, ax.offset);
+            let pl = self.traffic.placement(a);
+            let x = pl.position(p, x0, x_end, t, ax.offset);
+            // velocity and acceleration along +x (eqs. 3–4 differentiate along the deck)
+            let (v, acc) = (pl.velocity_x(p, t), pl.acceleration_x(p));
+            let conv = if p.convective { v } else { 0.0 };
             let cp = ContactPoint::at(mesh, &sys.dofs, x);
             tm.on[a] = cp;
             self.road_v[a] = self.road.at(x - x0, deck);
@@ -366,10 +376,11 @@ impl<'a> Stepper<'a> {
     /// The contact forces (compressive positive) and their point loads from the new state.
     fn contact_forces(&mut self, t: f64) {
         let p = self.params;
-        let (v, acc) = (p.velocity_x(t), p.acceleration_x());
-        let conv = if p.convective { v } else { 0.0 };
         let (y, yd, ydd, z, zd) = (&self.y, &self.yd, &self.ydd, &self.z, &self.zd);
         for (a, ax) in self.vehicle.axles.iter().enumerate() {
+            let pl = self.traffic.placement(a);
+            let (v, acc) = (pl.velocity_x(p, t), pl.acceleration_x(p));
+            let conv = if p.convective { v } else { 0.0 };
             let [r, r1, r2] = self.road_v[a];
             self.forces[a] = ax.static_load
                 + match (ax.contact, self.terms.on[a]) {

@@ -17,6 +17,7 @@ use crate::model::mesh::Mesh;
 use crate::model::road::Road;
 use crate::model::run_params::{exit_time, RunParams};
 use crate::model::support::Support;
+use crate::model::traffic::{Placement, Traffic};
 use crate::model::vehicle::{Axle, Contact, VehicleSystem};
 use crate::results::recorder::{ProbeSample, Recorder, VehicleSample};
 use crate::results::run_result::RunResult;
@@ -143,27 +144,31 @@ pub fn simulate_modal(
     params: &RunParams,
     dopri: DopriParams,
 ) -> Result<RunResult> {
+    let traffic = Traffic::single(vehicle, params.direction);
+    simulate_modal_traffic(mesh, basis, &traffic, road, params, dopri)
+}
+
+/// Run one crossing of `traffic` (one or several vehicles) with the modal method.
+pub fn simulate_modal_traffic(
+    mesh: &Mesh,
+    basis: &ModalBasis,
+    traffic: &Traffic,
+    road: &Road,
+    params: &RunParams,
+    dopri: DopriParams,
+) -> Result<RunResult> {
     params.validate()?;
+    let vehicle = &traffic.system;
     let n = basis.modes;
     let nv = vehicle.dofs();
     let len = basis.length;
     crate::model::run_params::check_resolution(params, len)?;
-    let t_exit = exit_time(params, len + vehicle.length())?;
+    let t_exit = traffic.exit_time(params, len)?;
     let steps = ((t_exit + params.after_exit) / params.dt - 1e-9)
         .ceil()
         .max(1.0) as usize;
-    let mut rhs = right_hand_side(basis, vehicle, road, params)?;
-    // breakpoints: each axle entering and leaving the deck (the D stages of eq. 21)
-    let mut breaks: Vec<f64> = Vec::new();
-    for ax in &vehicle.axles {
-        for d in [ax.offset, ax.offset + len] {
-            let t = exit_time(params, d).unwrap_or(f64::INFINITY);
-            if t > 0.0 && t.is_finite() {
-                breaks.push(t);
-            }
-        }
-    }
-    breaks.sort_by(f64::total_cmp);
+    let mut rhs = right_hand_side(basis, traffic, road, params)?;
+    let breaks = breakpoints(traffic, params, len);
 
     // grid and probes
     let nodes = mesh.envelope_points(params.envelope_spacing);
@@ -174,7 +179,7 @@ pub fn simulate_modal(
     };
     let grid: Vec<Vec<[f64; 4]>> = nodes.iter().map(table).collect();
     let probe_tab: Vec<Vec<[f64; 4]>> = params.probes.iter().map(table).collect();
-    let mut rec = Recorder::new(params, vehicle, &nodes, steps, 0, t_exit);
+    let mut rec = Recorder::new(params, traffic, &nodes, steps, 0, t_exit);
     let mut forces = vec![0.0; vehicle.axles.len()];
     let mut shapes = vec![[0.0f64; 4]; n];
     let dim = 2 * (n + nv);
@@ -222,8 +227,9 @@ pub fn simulate_modal(
             };
         }
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = axle_x(basis, params, t, ax.offset);
-            let f = contact_force(basis, road, params, ax, t, xa, &state, &mut shapes);
+            let pl = traffic.placement(a);
+            let xa = axle_x(basis, params, pl, t, ax.offset);
+            let f = contact_force(basis, road, params, pl, ax, t, xa, &state, &mut shapes);
             forces[a] = f;
             rec.contact_force(a, t, xa, f);
         }
@@ -239,7 +245,7 @@ pub fn simulate_modal(
             zdd: &dx[2 * n + nv..],
             forces: &forces,
         };
-        let x_front = axle_x(basis, params, t, 0.0);
+        let x_front = axle_x(basis, params, &traffic.placements[0], t, 0.0);
         rec.record(step, t, x_front, sample).map_err(|i| {
             let what = match q.iter().position(|v| !v.is_finite()) {
                 Some(k) => format!("the amplitude of mode {}", k + 1),
@@ -256,12 +262,26 @@ pub fn simulate_modal(
     Ok(rec.finish())
 }
 
+/// The instants each axle enters and leaves the deck, ascending (the D stages of eq. 21).
+fn breakpoints(traffic: &Traffic, params: &RunParams, len: f64) -> Vec<f64> {
+    let mut breaks: Vec<f64> = Vec::new();
+    for (a, ax) in traffic.system.axles.iter().enumerate() {
+        let entry = traffic.placement(a).entry_time;
+        for d in [ax.offset, ax.offset + len] {
+            let t = entry + exit_time(params, d).unwrap_or(f64::INFINITY);
+            if t > 0.0 && t.is_finite() {
+                breaks.push(t);
+            }
+        }
+    }
+    breaks.sort_by(f64::total_cmp);
+    breaks
+}
+
 /// Deck coordinate at time t of the axle `offset` metres behind the front axle.
-fn axle_x(basis: &ModalBasis, params: &RunParams, t: f64, offset: f64) -> f64 {
+fn axle_x(basis: &ModalBasis, params: &RunParams, pl: &Placement, t: f64, offset: f64) -> f64 {
     let x0 = basis.x0;
-    params
-        .direction
-        .position(x0, x0 + basis.length, params.travelled(t), offset)
+    pl.position(params, x0, x0 + basis.length, t, offset)
 }
 
 fn on_deck(basis: &ModalBasis, x: f64) -> bool {
@@ -284,13 +304,14 @@ fn contact_force(
     basis: &ModalBasis,
     road: &Road,
     params: &RunParams,
+    pl: &Placement,
     ax: &Axle,
     t: f64,
     xa: f64,
     s: &ModalState<'_>,
     shapes: &mut [[f64; 4]],
 ) -> f64 {
-    let (v, acc) = (params.velocity_x(t), params.acceleration_x());
+    let (v, acc) = (pl.velocity_x(params, t), pl.acceleration_x(params));
     let conv = params.convective;
     let cv = if conv { v } else { 0.0 };
     let on = on_deck(basis, xa) && t > 0.0;
@@ -333,10 +354,11 @@ fn contact_force(
 /// scratch.
 fn right_hand_side<'a>(
     basis: &'a ModalBasis,
-    vehicle: &'a VehicleSystem,
+    traffic: &'a Traffic,
     road: &'a Road,
     params: &'a RunParams,
 ) -> Result<impl FnMut(f64, &[f64], &mut [f64]) + 'a> {
+    let vehicle = &traffic.system;
     let n = basis.modes;
     let nv = vehicle.dofs();
     let na = vehicle.axles.len();
@@ -361,8 +383,6 @@ fn right_hand_side<'a>(
         let (q, rest) = x.split_at(n);
         let (z, rest) = rest.split_at(nv);
         let (qd, zd) = rest.split_at(n);
-        let v = params.velocity_x(t);
-        let acc = params.acceleration_x();
         for i in 0..n {
             // N q̈ + c q̇ + S q: per unit ρ after the division below
             fq[i] = -basis.c * qd[i] - basis.rho * omega2[i] * q[i];
@@ -374,10 +394,12 @@ fn right_hand_side<'a>(
         }
         let mut rigid = false;
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let xa = axle_x(basis, params, t, ax.offset);
+            let pl = traffic.placement(a);
+            let xa = axle_x(basis, params, pl, t, ax.offset);
             if !on_deck(basis, xa) {
                 continue;
             }
+            let (v, acc) = (pl.velocity_x(params, t), pl.acceleration_x(params));
             let ph = &mut phi[a * n..(a + 1) * n];
             for (k, p) in ph.iter_mut().enumerate() {
                 *p = basis.shape(k + 1, xa);
@@ -420,7 +442,7 @@ fn right_hand_side<'a>(
         dx[..n + nv].copy_from_slice(&x[n + nv..]);
         if rigid {
             let qdd = &mut dx[n + nv..2 * n + nv];
-            rigid_accelerations(basis, vehicle, params, t, &phi, &fq, &mut mq, qdd);
+            rigid_accelerations(basis, traffic, params, t, &phi, &fq, &mut mq, qdd);
         } else {
             for i in 0..n {
                 dx[n + nv + i] = fq[i] / basis.rho;
@@ -436,7 +458,7 @@ fn right_hand_side<'a>(
 #[allow(clippy::too_many_arguments)]
 fn rigid_accelerations(
     basis: &ModalBasis,
-    vehicle: &VehicleSystem,
+    traffic: &Traffic,
     params: &RunParams,
     t: f64,
     phi: &[[f64; 4]],
@@ -445,13 +467,17 @@ fn rigid_accelerations(
     qdd: &mut [f64],
 ) {
     let n = basis.modes;
+    let vehicle = &traffic.system;
     mq.fill(0.0);
     for i in 0..n {
         mq[(i, i)] = basis.rho;
     }
     for (a, ax) in vehicle.axles.iter().enumerate() {
         if let Contact::Rigid { mass } = ax.contact {
-            if on_deck(basis, axle_x(basis, params, t, ax.offset)) {
+            if on_deck(
+                basis,
+                axle_x(basis, params, traffic.placement(a), t, ax.offset),
+            ) {
                 let ph = &phi[a * n..(a + 1) * n];
                 for i in 0..n {
                     for k in 0..n {

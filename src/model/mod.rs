@@ -6,4 +6,5 @@ pub mod road;
 pub mod run_params;
 pub mod scenario;
 pub mod support;
+pub mod traffic;
 pub mod vehicle;

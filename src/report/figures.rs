@@ -445,7 +445,7 @@ pub fn sweep_figures(
         ),
     ];
     for (dof, name, title, yl) in dofs {
-        if let Some(k) = hist[0].vehicle_names.iter().position(|n| n == dof) {
+        if let Some(k) = hist[0].vehicle_dof(0, dof) {
             plot_series(
                 name,
                 title,

@@ -157,7 +157,7 @@ pub fn history(res: &RunResult) -> Vec<Column<'_>> {
     }
     for (k, v) in res.contact_force.iter().enumerate() {
         c.push(Column::borrowed(
-            format!("contact_force_{}_n", k + 1),
+            format!("contact_force_{}_n", res.axle_names[k]),
             v,
             Sci9,
         ));

@@ -5,7 +5,7 @@
 //! quantity is added here once.
 
 use crate::model::run_params::RunParams;
-use crate::model::vehicle::VehicleSystem;
+use crate::model::traffic::Traffic;
 use crate::results::run_result::{ContactLoss, Extremes, RunResult};
 
 /// One probe's reading at one instant.
@@ -53,7 +53,7 @@ impl Recorder {
     /// fields.
     pub fn new(
         params: &RunParams,
-        vehicle: &VehicleSystem,
+        traffic: &Traffic,
         points: &[f64],
         steps: usize,
         snapshots: usize,
@@ -66,6 +66,7 @@ impl Recorder {
                 .collect::<Vec<Vec<f64>>>()
         };
         let np = params.probes.len();
+        let vehicle = &traffic.system;
         let nv = vehicle.dofs();
         let res = RunResult {
             times: Vec::with_capacity(cap),
@@ -80,6 +81,8 @@ impl Recorder {
             vehicle_velocity: series(nv),
             vehicle_acceleration: series(nv),
             vehicle_names: vehicle.dof_names.clone(),
+            vehicle_dofs: traffic.dof_names.clone(),
+            axle_names: traffic.axle_names.clone(),
             comfort_points: vehicle.comfort_points.clone(),
             contact_force: series(vehicle.axles.len()),
             nodes: points.to_vec(),
@@ -102,8 +105,13 @@ impl Recorder {
                 .collect(),
             contact_loss: None,
             t_exit,
-            cg_offset: params.direction.sign() * vehicle.cg_offset,
-            direction: params.direction,
+            cg_offsets: traffic
+                .placements
+                .iter()
+                .zip(&traffic.cg_offsets)
+                .map(|(p, c)| p.direction.sign() * c)
+                .collect(),
+            direction: traffic.placements[0].direction,
             dt: params.dt,
         };
         Recorder {

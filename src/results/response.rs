@@ -39,7 +39,7 @@ pub struct Signed {
 
 fn peak_at(res: &RunResult, i: usize, value: f64, t: f64) -> Peak {
     let step = ((t / res.dt).round() as usize).min(res.x_front.len().saturating_sub(1));
-    let x_cg = res.x_front.get(step).copied().unwrap_or(0.0) - res.cg_offset;
+    let x_cg = res.x_front.get(step).copied().unwrap_or(0.0) - res.cg_offset();
     Peak {
         value,
         x: res.nodes.get(i).copied().unwrap_or(0.0),

@@ -72,7 +72,12 @@ pub struct RunResult {
     pub vehicle_velocity: Vec<Vec<f64>>,
     /// [dof][step], m/s² or rad/s², recorded in every run (ride comfort needs it)
     pub vehicle_acceleration: Vec<Vec<f64>>,
+    /// the vehicle DOFs' names in output (with several vehicles prefixed `v1_`, `v2_`, …)
     pub vehicle_names: Vec<String>,
+    /// each vehicle DOF's vehicle (0-based) and its name within that vehicle
+    pub vehicle_dofs: Vec<(usize, String)>,
+    /// each axle's label in output names: "1", "2", … (one vehicle) or "v1_1", "v2_1", …
+    pub axle_names: Vec<String>,
     /// the vehicle's ride-comfort points (seats, body)
     pub comfort_points: Vec<crate::model::vehicle::ComfortPoint>,
     /// [axle][step], compressive positive, N
@@ -98,14 +103,28 @@ pub struct RunResult {
     pub snapshot_moment: Vec<Vec<f64>>,
     pub contact_loss: Option<ContactLoss>,
     pub t_exit: f64,
-    /// x_front − x_cg: the c.g.'s offset behind the front axle along +x (negative when the
-    /// vehicle travels right to left), m
-    pub cg_offset: f64,
+    /// per vehicle, x_front − x_cg: the c.g.'s offset behind its front axle along +x
+    /// (negative when the vehicle travels right to left), m
+    pub cg_offsets: Vec<f64>,
+    /// the first vehicle's direction (`x_front` is its front axle)
     pub direction: Direction,
     pub dt: f64,
 }
 
 impl RunResult {
+    /// The index (into `vehicle`, `vehicle_velocity`, `vehicle_acceleration`) of vehicle
+    /// `vehicle`'s DOF named `name` within it (e.g. "body_bounce_m").
+    pub fn vehicle_dof(&self, vehicle: usize, name: &str) -> Option<usize> {
+        self.vehicle_dofs
+            .iter()
+            .position(|(v, n)| *v == vehicle && n == name)
+    }
+
+    /// The first vehicle's c.g. offset behind its front axle along +x (`cg_offsets`), m.
+    pub fn cg_offset(&self) -> f64 {
+        self.cg_offsets.first().copied().unwrap_or(0.0)
+    }
+
     /// "the vehicle's <name>" for the first non-finite entry of the vehicle state `z`.
     pub fn nonfinite_vehicle_dof(&self, z: &[f64]) -> Option<String> {
         z.iter()

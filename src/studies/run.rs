@@ -6,6 +6,7 @@ use crate::fe::assembly::BridgeSystem;
 use crate::fe::prepared::PreparedBridge;
 use crate::modal::integrator::{simulate_modal, ModalBasis};
 use crate::model::scenario::{Method, Scenario};
+use crate::model::traffic::Traffic;
 use crate::results::run_result::RunResult;
 
 impl Scenario {
@@ -27,10 +28,11 @@ impl Scenario {
         method: Method,
     ) -> Result<RunResult> {
         let veh = self.vehicle.build(self.params.gravity);
+        let traffic = Traffic::single(&veh, self.params.direction);
         match method {
             Method::Fe => match prepared {
                 Some(prep) => {
-                    crate::fe::coupled::simulate_prepared(prep, &veh, &self.road, &self.params)
+                    crate::fe::coupled::simulate_prepared(prep, &traffic, &self.road, &self.params)
                 }
                 None => {
                     let sys = self.bridge.assemble()?;

@@ -1,0 +1,166 @@
+//! The vehicles of one crossing: each with its entry time (when its first axle reaches its
+//! entry end) and direction, all at the run's speed law u(τ) = v τ + ½ a τ², τ = t − entry.
+//! The time loops carry them in one coupled system: their DOFs stacked in order, their axles
+//! in order, each axle placed by its own vehicle's kinematics.
+
+use crate::error::Result;
+use crate::model::direction::Direction;
+use crate::model::run_params::{exit_time, RunParams};
+use crate::model::vehicle::{Contact, VehicleSystem};
+use nalgebra::DMatrix;
+
+/// When and from which end a vehicle enters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    /// when the first axle reaches the entry end, s
+    pub entry_time: f64,
+    pub direction: Direction,
+}
+
+impl Placement {
+    /// Distance the front axle has travelled from the entry end at time t (negative before
+    /// entry: the vehicle approaches at its initial speed), m.
+    #[inline]
+    pub fn travelled(&self, p: &RunParams, t: f64) -> f64 {
+        let tau = t - self.entry_time;
+        if tau >= 0.0 {
+            p.travelled(tau)
+        } else {
+            p.speed * tau
+        }
+    }
+
+    /// dx/dt of the vehicle's axles along the deck coordinate at t, m/s.
+    #[inline]
+    pub fn velocity_x(&self, p: &RunParams, t: f64) -> f64 {
+        let tau = (t - self.entry_time).max(0.0);
+        self.direction.sign() * (p.speed + p.acceleration * tau)
+    }
+
+    /// d²x/dt² of the vehicle's axles along the deck coordinate, m/s².
+    #[inline]
+    pub fn acceleration_x(&self, p: &RunParams) -> f64 {
+        self.direction.sign() * p.acceleration
+    }
+
+    /// Deck coordinate at t of the axle `offset` metres behind the front axle on the deck
+    /// [start, end].
+    #[inline]
+    pub fn position(&self, p: &RunParams, start: f64, end: f64, t: f64, offset: f64) -> f64 {
+        self.direction
+            .position(start, end, self.travelled(p, t), offset)
+    }
+}
+
+/// The vehicles of a run stacked into one system.
+#[derive(Debug, Clone)]
+pub struct Traffic {
+    /// block-diagonal matrices, the DOFs and axles of vehicle 1, then 2, …; with several
+    /// vehicles the DOF names carry the prefix `v1_`, `v2_`, …
+    pub system: VehicleSystem,
+    pub placements: Vec<Placement>,
+    /// the vehicle of each axle
+    pub axle_vehicle: Vec<usize>,
+    /// the first DOF of each vehicle
+    pub dof_start: Vec<usize>,
+    /// each axle's label in output names: "1", "2", … or "v1_1", "v2_1", …
+    pub axle_names: Vec<String>,
+    /// each DOF's vehicle and its name within the vehicle
+    pub dof_names: Vec<(usize, String)>,
+    /// each vehicle's first-to-last-axle length and c.g. offset behind its first axle, m
+    pub lengths: Vec<f64>,
+    pub cg_offsets: Vec<f64>,
+}
+
+impl Traffic {
+    /// One vehicle entering at t = 0 from `direction`'s end: the names are the vehicle's own.
+    pub fn single(vehicle: &VehicleSystem, direction: Direction) -> Traffic {
+        let placement = Placement {
+            entry_time: 0.0,
+            direction,
+        };
+        Traffic::new(&[(vehicle.clone(), placement)])
+    }
+
+    /// Several vehicles in one system.
+    pub fn new(vehicles: &[(VehicleSystem, Placement)]) -> Traffic {
+        let several = vehicles.len() > 1;
+        let nv: usize = vehicles.iter().map(|(v, _)| v.dofs()).sum();
+        let mut sys = VehicleSystem {
+            dof_names: Vec::with_capacity(nv),
+            mass: DMatrix::zeros(nv, nv),
+            damping: DMatrix::zeros(nv, nv),
+            stiffness: DMatrix::zeros(nv, nv),
+            axles: Vec::new(),
+            cg_offset: vehicles.first().map_or(0.0, |(v, _)| v.cg_offset),
+            total_mass: vehicles.iter().map(|(v, _)| v.total_mass).sum(),
+            comfort_points: Vec::new(),
+        };
+        let mut t = Traffic {
+            system: VehicleSystem { ..sys.clone() },
+            placements: vehicles.iter().map(|(_, p)| *p).collect(),
+            axle_vehicle: Vec::new(),
+            dof_start: Vec::new(),
+            axle_names: Vec::new(),
+            dof_names: Vec::new(),
+            lengths: vehicles.iter().map(|(v, _)| v.length()).collect(),
+            cg_offsets: vehicles.iter().map(|(v, _)| v.cg_offset).collect(),
+        };
+        let mut start = 0;
+        for (k, (v, _)) in vehicles.iter().enumerate() {
+            let prefix = if several {
+                format!("v{}_", k + 1)
+            } else {
+                String::new()
+            };
+            let n = v.dofs();
+            for i in 0..n {
+                for j in 0..n {
+                    sys.mass[(start + i, start + j)] = v.mass[(i, j)];
+                    sys.damping[(start + i, start + j)] = v.damping[(i, j)];
+                    sys.stiffness[(start + i, start + j)] = v.stiffness[(i, j)];
+                }
+            }
+            for name in &v.dof_names {
+                sys.dof_names.push(format!("{prefix}{name}"));
+                t.dof_names.push((k, name.clone()));
+            }
+            for (i, ax) in v.axles.iter().enumerate() {
+                let mut ax = *ax;
+                if let Contact::Tyre { dof, .. } = &mut ax.contact {
+                    *dof += start;
+                }
+                sys.axles.push(ax);
+                t.axle_vehicle.push(k);
+                t.axle_names.push(format!("{prefix}{}", i + 1));
+            }
+            for c in &v.comfort_points {
+                let mut c = c.clone();
+                c.dof += start;
+                if several {
+                    c.name = format!("{prefix}{}", c.name);
+                }
+                sys.comfort_points.push(c);
+            }
+            t.dof_start.push(start);
+            start += n;
+        }
+        t.system = sys;
+        t
+    }
+
+    /// The placement of axle `a`'s vehicle.
+    #[inline]
+    pub fn placement(&self, a: usize) -> &Placement {
+        &self.placements[self.axle_vehicle[a]]
+    }
+
+    /// When the last axle of the last vehicle leaves a deck `deck` metres long.
+    pub fn exit_time(&self, params: &RunParams, deck: f64) -> Result<f64> {
+        let mut t: f64 = 0.0;
+        for (p, len) in self.placements.iter().zip(&self.lengths) {
+            t = t.max(p.entry_time + exit_time(params, deck + len)?);
+        }
+        Ok(t)
+    }
+}
