@@ -502,7 +502,7 @@ fn cmd_simulate(
     let statics = vbi::statics::crossing_maxima(
         &sc.bridge.mesh,
         &sys,
-        &sc.vehicle.build(sc.params.gravity),
+        &sc.vehicle().build(sc.params.gravity),
         &sc.params,
     )?;
     output::write_all_atomic(&output::run_files(
@@ -515,7 +515,7 @@ fn cmd_simulate(
     let mx = vbi::response::maxima(&res);
     say!(
         "{} at {speed_kmh} km/h on {}, {}: {} elements, dt = {} s, {} steps in {:.3} s",
-        sc.vehicle.name(),
+        sc.vehicle().name(),
         case_name(&case),
         method.name(),
         sc.bridge.mesh.element_count(),
@@ -608,7 +608,7 @@ fn cmd_sweep(
     };
     say!(
         "{} over {}..{} km/h (step {}), {}: {} runs in {:.2} s",
-        sc.vehicle.name(),
+        sc.vehicle().name(),
         params.from_kmh,
         params.to_kmh,
         params.step_kmh,

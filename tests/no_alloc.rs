@@ -35,7 +35,7 @@ fn step_count_does_not_change_the_allocation_count() {
     let count = |kmh: f64| {
         let sc = Scenario::from_case(&Case::seed(), Some(kmh)).unwrap();
         let sys = sc.bridge.assemble().unwrap();
-        let veh = sc.vehicle.build(9.81);
+        let veh = sc.vehicle().build(9.81);
         let before = allocations();
         let r = vbi::simulate(&sc.bridge.mesh, &sys, &veh, &sc.road, &sc.params).unwrap();
         (allocations() - before, r.times.len())

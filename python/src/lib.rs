@@ -610,7 +610,7 @@ fn simulate<'py>(
         let statics = vbi::statics::crossing_maxima(
             &sc.bridge.mesh,
             &sys,
-            &sc.vehicle.build(sc.params.gravity),
+            &sc.vehicle().build(sc.params.gravity),
             &sc.params,
         )?;
         if let Some(c) = res.contact_loss {

@@ -4,6 +4,7 @@ use crate::error::Result;
 use crate::input::case::{Case, RayleighSpec};
 use crate::input::mesh_file;
 use crate::model::mesh::{Mesh, Section};
+use crate::model::traffic::{PlacedVehicle, Placement, Traffic};
 
 /// Rayleigh damping added to the viscous c: C += α M + β K.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -199,7 +200,9 @@ impl Method {
 #[derive(Debug, Clone)]
 pub struct Scenario {
     pub bridge: BridgeModel,
-    pub vehicle: crate::model::vehicle::Vehicle,
+    /// the vehicles of the crossing, each with its entry time and direction (the case file
+    /// gives one, entering at t = 0 from `run.direction`'s end)
+    pub vehicles: Vec<PlacedVehicle>,
     pub road: crate::model::road::Road,
     pub params: crate::fe::coupled::RunParams,
     /// non-fatal remarks for the user (e.g. Newmark parameters outside unconditional stability)
@@ -352,12 +355,33 @@ impl Scenario {
                 ));
             }
         }
+        let placement = Placement {
+            entry_time: 0.0,
+            direction: params.direction,
+        };
         Ok(Scenario {
             bridge,
-            vehicle,
+            vehicles: vec![PlacedVehicle { vehicle, placement }],
             road,
             params,
             warnings,
         })
+    }
+}
+
+impl Scenario {
+    /// The first vehicle (the only one a case file gives today).
+    pub fn vehicle(&self) -> &crate::model::vehicle::Vehicle {
+        &self.vehicles[0].vehicle
+    }
+
+    /// All vehicles built at the run's gravity and stacked into one system.
+    pub fn traffic(&self) -> Traffic {
+        let built: Vec<_> = self
+            .vehicles
+            .iter()
+            .map(|v| (v.vehicle.build(self.params.gravity), v.placement))
+            .collect();
+        Traffic::new(&built)
     }
 }

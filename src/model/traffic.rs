@@ -6,7 +6,7 @@
 use crate::error::Result;
 use crate::model::direction::Direction;
 use crate::model::run_params::{exit_time, RunParams};
-use crate::model::vehicle::{Contact, VehicleSystem};
+use crate::model::vehicle::{Contact, Vehicle, VehicleSystem};
 use nalgebra::DMatrix;
 
 /// When and from which end a vehicle enters.
@@ -50,6 +50,13 @@ impl Placement {
         self.direction
             .position(start, end, self.travelled(p, t), offset)
     }
+}
+
+/// A vehicle of a scenario with its entry.
+#[derive(Debug, Clone)]
+pub struct PlacedVehicle {
+    pub vehicle: Vehicle,
+    pub placement: Placement,
 }
 
 /// The vehicles of a run stacked into one system.

@@ -326,7 +326,7 @@ fn run_at(
         s.params.snapshot_every = (steps / WATERFALL_CURVES).max(1);
     }
     if let Some(v) = vehicle {
-        s.vehicle = v;
+        s.vehicles[0].vehicle = v;
     }
     s.run_with(method)
 }
@@ -348,7 +348,7 @@ pub fn sweep_figures(
         .filter(|(_, s)| s.constrains().iter().any(|c| *c) || s.springs().iter().any(|k| *k > 0.0))
         .map(|&(n, _)| mesh.nodes[n])
         .collect();
-    let sqc = match &sc.vehicle {
+    let sqc = match sc.vehicle() {
         Vehicle::HalfCar(h) => Some(Vehicle::QuarterCar(QuarterCar {
             m1: h.mt1 + h.mt2,
             m2: h.ms + h.mp1 + h.mp2,

@@ -158,7 +158,7 @@ struct Shape {
 
 fn shape(sc: &Scenario) -> Result<Shape> {
     let p = &sc.params;
-    let veh = sc.vehicle.build(p.gravity);
+    let veh = sc.vehicle().build(p.gravity);
     let mesh = &sc.bridge.mesh;
     let t_exit = crate::model::run_params::exit_time(p, mesh.length() + veh.length())?;
     let duration = t_exit + p.after_exit;

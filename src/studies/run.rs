@@ -4,9 +4,8 @@
 use crate::error::Result;
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::prepared::PreparedBridge;
-use crate::modal::integrator::{simulate_modal, ModalBasis};
+use crate::modal::integrator::{simulate_modal_traffic, ModalBasis};
 use crate::model::scenario::{Method, Scenario};
-use crate::model::traffic::Traffic;
 use crate::results::run_result::RunResult;
 
 impl Scenario {
@@ -27,8 +26,7 @@ impl Scenario {
         prepared: Option<&PreparedBridge<'_>>,
         method: Method,
     ) -> Result<RunResult> {
-        let veh = self.vehicle.build(self.params.gravity);
-        let traffic = Traffic::single(&veh, self.params.direction);
+        let traffic = self.traffic();
         match method {
             Method::Fe => match prepared {
                 Some(prep) => {
@@ -36,21 +34,16 @@ impl Scenario {
                 }
                 None => {
                     let sys = self.bridge.assemble()?;
-                    crate::fe::coupled::simulate(
-                        &self.bridge.mesh,
-                        &sys,
-                        &veh,
-                        &self.road,
-                        &self.params,
-                    )
+                    let prep = self.prepare(&sys)?;
+                    crate::fe::coupled::simulate_prepared(&prep, &traffic, &self.road, &self.params)
                 }
             },
             Method::Modal { modes } => {
                 let basis = ModalBasis::for_mesh(&self.bridge.mesh, modes)?;
-                simulate_modal(
+                simulate_modal_traffic(
                     &self.bridge.mesh,
                     &basis,
-                    &veh,
+                    &traffic,
                     &self.road,
                     &self.params,
                     Default::default(),
@@ -62,7 +55,7 @@ impl Scenario {
     /// The bridge prepared for this scenario's runs (at any speed): `sys` is its assembled
     /// system (`assemble`).
     pub fn prepare<'a>(&'a self, sys: &'a BridgeSystem) -> Result<PreparedBridge<'a>> {
-        let axles = self.vehicle.build(self.params.gravity).axles.len();
+        let axles = self.traffic().system.axles.len();
         PreparedBridge::new(&self.bridge.mesh, sys, &self.params, 1 + axles)
     }
 }

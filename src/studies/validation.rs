@@ -300,7 +300,7 @@ fn modes_of(spec: &str, what: &str) -> Result<usize> {
 /// Frýba's series for the scenario (moving forces on a uniform hinged single span).
 fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
     let mesh = &sc.bridge.mesh;
-    let (loads, offsets) = match &sc.vehicle {
+    let (loads, offsets) = match sc.vehicle() {
         Vehicle::MovingForce(mf) => (&mf.loads, &mf.offsets),
         Vehicle::AxleTrain(t) => (&t.loads, &t.offsets),
         _ => {
@@ -362,7 +362,7 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
 fn quasi_static(sc: &Scenario) -> Result<Solved> {
     let mesh = &sc.bridge.mesh;
     let sys = sc.bridge.assemble()?;
-    let veh = sc.vehicle.build(sc.params.gravity);
+    let veh = sc.vehicle().build(sc.params.gravity);
     // refined static solves (statics::StaticSolver), each instant starting from the last
     let mut solver = crate::fe::statics::StaticSolver::new(mesh, &sys)
         .map_err(|e| VbiError::Numerical(format!("static reference: {e}")))?;
