@@ -10,11 +10,11 @@ use crate::fe::probe::FeSampler;
 use crate::fe::stepper::Stepper;
 use crate::model::mesh::Mesh;
 use crate::model::road::Road;
-pub use crate::model::run_params::{exit_time, RunParams};
+use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
 use crate::model::vehicle::VehicleSystem;
 use crate::results::recorder::{Recorder, VehicleSample};
-pub use crate::results::run_result::{ContactLoss, RunResult};
+use crate::results::run_result::RunResult;
 
 /// Run one crossing (the bridge is prepared for this run alone).
 pub fn simulate(
@@ -36,9 +36,7 @@ fn check(mesh: &Mesh, traffic: &Traffic, params: &RunParams) -> Result<(f64, usi
     let deck = mesh.length();
     crate::model::run_params::check_resolution(params, deck)?;
     let t_exit = traffic.exit_time(params, deck)?;
-    let steps = ((t_exit + params.after_exit) / params.dt - 1e-9)
-        .ceil()
-        .max(1.0) as usize;
+    let steps = params.steps(t_exit + params.after_exit);
     Ok((t_exit, steps))
 }
 

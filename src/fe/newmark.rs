@@ -1,7 +1,8 @@
 //! Newmark-β constants (Newmark 1959; Bathe 1996, §9.2.4) in displacement form:
 //! ÿₙ₊₁ = a0 yₙ₊₁ + ÿ*,  ẏₙ₊₁ = a1 yₙ₊₁ + ẏ*, with the predictors from step n.
 
-use crate::error::{Result, VbiError};
+use crate::error::Result;
+use crate::model::run_params::NewmarkParams;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Newmark {
@@ -18,20 +19,7 @@ pub struct Newmark {
 
 impl Newmark {
     pub fn new(beta: f64, gamma: f64, dt: f64) -> Result<Newmark> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(VbiError::input(
-                "",
-                "run.dt",
-                format!("= {dt}: expected a time step > 0 s"),
-            ));
-        }
-        if !(beta.is_finite() && beta > 0.0 && gamma.is_finite() && gamma > 0.0) {
-            return Err(VbiError::input(
-                "",
-                "run.beta",
-                format!("beta = {beta}, gamma = {gamma}: expected positive Newmark parameters"),
-            ));
-        }
+        NewmarkParams { beta, gamma }.validate(dt)?;
         Ok(Newmark {
             beta,
             gamma,
@@ -45,24 +33,21 @@ impl Newmark {
         })
     }
 
-    /// Unconditional stability of the linear method: γ ≥ ½ and β ≥ (γ + ½)²/4.
-    pub fn unconditionally_stable(&self) -> bool {
-        self.gamma >= 0.5 && self.beta >= 0.25 * (self.gamma + 0.5).powi(2) - 1e-15
+    fn params(&self) -> NewmarkParams {
+        NewmarkParams {
+            beta: self.beta,
+            gamma: self.gamma,
+        }
     }
 
-    /// For parameters outside the unconditionally stable range: the bound Ω on ω·dt below which
-    /// an undamped mode stays bounded, Ω = 1/√(γ/2 − β) for γ ≥ ½ (Hughes 1987, §9.1.3); 0 for
-    /// γ < ½, which amplifies every mode. `None` when no bound applies.
+    /// Unconditional stability of the linear method (`NewmarkParams::unconditionally_stable`).
+    pub fn unconditionally_stable(&self) -> bool {
+        self.params().unconditionally_stable()
+    }
+
+    /// The bound on ω·dt for conditionally stable parameters (`NewmarkParams::critical_omega_dt`).
     pub fn critical_omega_dt(&self) -> Option<f64> {
-        if self.unconditionally_stable() {
-            None
-        } else if self.gamma < 0.5 {
-            Some(0.0)
-        } else if self.beta < 0.5 * self.gamma {
-            Some(1.0 / (0.5 * self.gamma - self.beta).sqrt())
-        } else {
-            None
-        }
+        self.params().critical_omega_dt()
     }
 
     /// Predictors (ẏ*, ÿ*) from the state at step n, written into `vs`, `as_`.

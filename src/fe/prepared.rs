@@ -10,6 +10,7 @@ use crate::fe::newmark::Newmark;
 use crate::fe::statics::StaticSolver;
 use crate::model::mesh::Mesh;
 use crate::model::run_params::RunParams;
+use crate::model::scenario::{BridgeModel, Rayleigh};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Refine each step when one unrefined static solve of the bridge is wrong by more than this:
@@ -84,6 +85,42 @@ impl<'a> PreparedBridge<'a> {
             )));
         }
         Ok(self.factor.clone())
+    }
+}
+
+impl BridgeModel {
+    /// Assemble M, K, C and add Rayleigh damping; a ratio is fitted to the two named modes of
+    /// the undamped bridge.
+    pub fn assemble(&self) -> Result<crate::fe::assembly::BridgeSystem> {
+        let mut sys = crate::fe::assembly::BridgeSystem::assemble(&self.mesh);
+        match self.rayleigh {
+            None => {}
+            Some(Rayleigh::Coefficients { alpha, beta }) => sys.add_rayleigh(alpha, beta),
+            Some(Rayleigh::Ratio {
+                ratio,
+                modes: [i, j],
+            }) => {
+                let params = crate::fe::modes::ModeParams {
+                    count: i.max(j),
+                    ..Default::default()
+                };
+                let m = crate::fe::modes::solve(&sys, &self.mesh, &params)?;
+                if m.omega2.len() < i.max(j) {
+                    return Err(crate::error::VbiError::input(
+                        "",
+                        "bridge.rayleigh.modes",
+                        format!(
+                            "mode {} requested but the mesh has only {} DOFs",
+                            i.max(j),
+                            m.omega2.len()
+                        ),
+                    ));
+                }
+                let (alpha, beta) = Rayleigh::fit(ratio, m.omega(i - 1), m.omega(j - 1));
+                sys.add_rayleigh(alpha, beta);
+            }
+        }
+        Ok(sys)
     }
 }
 

@@ -238,11 +238,11 @@ pub fn crossing_maxima(
     mesh: &Mesh,
     sys: &BridgeSystem,
     vehicle: &crate::model::vehicle::VehicleSystem,
-    params: &crate::fe::coupled::RunParams,
+    params: &crate::model::run_params::RunParams,
 ) -> Result<(f64, f64)> {
     let mut solver = StaticSolver::new(mesh, sys)?;
-    let t_exit = crate::fe::coupled::exit_time(params, mesh.length() + vehicle.length())?;
-    let steps = (t_exit / params.dt).ceil() as usize;
+    let t_exit = crate::model::run_params::exit_time(params, mesh.length() + vehicle.length())?;
+    let steps = params.steps(t_exit);
     let mut f = vec![0.0; sys.size()];
     // the previous instant's solution starts the refinement of the next (the loads move
     // little in a step), so a few corrections per step reach the round-off floor

@@ -164,9 +164,7 @@ pub fn simulate_modal_traffic(
     let len = basis.length;
     crate::model::run_params::check_resolution(params, len)?;
     let t_exit = traffic.exit_time(params, len)?;
-    let steps = ((t_exit + params.after_exit) / params.dt - 1e-9)
-        .ceil()
-        .max(1.0) as usize;
+    let steps = params.steps(t_exit + params.after_exit);
     let mut rhs = right_hand_side(basis, traffic, road, params)?;
     let breaks = breakpoints(traffic, params, len);
 

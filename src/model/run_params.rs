@@ -1,7 +1,6 @@
 //! Settings of one crossing (SI units; km/h only at the edges) and the crossing's duration.
 
 use crate::error::{Result, VbiError};
-use crate::fe::newmark::Newmark;
 pub use crate::model::direction::Direction;
 use crate::model::mesh::Mesh;
 
@@ -53,6 +52,19 @@ impl RunParams {
     /// d²x/dt² of every axle along the deck coordinate, m/s².
     pub fn acceleration_x(&self) -> f64 {
         self.direction.sign() * self.acceleration
+    }
+
+    /// Newmark's β and γ of this run.
+    pub fn newmark(&self) -> NewmarkParams {
+        NewmarkParams {
+            beta: self.beta,
+            gamma: self.gamma,
+        }
+    }
+
+    /// Time steps of this run's dt in `duration` seconds (`step_count`).
+    pub fn steps(&self, duration: f64) -> usize {
+        step_count(duration, self.dt)
     }
 
     /// Deck coordinate at time t of the axle `offset` metres behind the front axle.
@@ -117,8 +129,64 @@ impl RunParams {
                 format!("= {}: expected a finite number >= 0 in m/s^2", self.gravity),
             );
         }
-        Newmark::new(self.beta, self.gamma, self.dt).map(|_| ())
+        self.newmark().validate(self.dt)
     }
+}
+
+/// Newmark's parameters β, γ as values (Newmark 1959; Bathe 1996, §9.2.4): their checks and
+/// stability range. The integrator's constants are `fe::newmark::Newmark`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewmarkParams {
+    pub beta: f64,
+    pub gamma: f64,
+}
+
+impl NewmarkParams {
+    /// A time step > 0 and positive β, γ.
+    pub fn validate(&self, dt: f64) -> Result<()> {
+        let (beta, gamma) = (self.beta, self.gamma);
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(VbiError::input(
+                "",
+                "run.dt",
+                format!("= {dt}: expected a time step > 0 s"),
+            ));
+        }
+        if !(beta.is_finite() && beta > 0.0 && gamma.is_finite() && gamma > 0.0) {
+            return Err(VbiError::input(
+                "",
+                "run.beta",
+                format!("beta = {beta}, gamma = {gamma}: expected positive Newmark parameters"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Unconditional stability of the linear method: γ ≥ ½ and β ≥ (γ + ½)²/4.
+    pub fn unconditionally_stable(&self) -> bool {
+        self.gamma >= 0.5 && self.beta >= 0.25 * (self.gamma + 0.5).powi(2) - 1e-15
+    }
+
+    /// For parameters outside the unconditionally stable range: the bound Ω on ω·dt below which
+    /// an undamped mode stays bounded, Ω = 1/√(γ/2 − β) for γ ≥ ½ (Hughes 1987, §9.1.3); 0 for
+    /// γ < ½, which amplifies every mode. `None` when no bound applies.
+    pub fn critical_omega_dt(&self) -> Option<f64> {
+        if self.unconditionally_stable() {
+            None
+        } else if self.gamma < 0.5 {
+            Some(0.0)
+        } else if self.beta < 0.5 * self.gamma {
+            Some(1.0 / (0.5 * self.gamma - self.beta).sqrt())
+        } else {
+            None
+        }
+    }
+}
+
+/// Time steps of `dt` that cover `duration`: the last step reaches or passes its end (a
+/// duration within 1e-9 steps of a whole number takes that number), at least one.
+pub fn step_count(duration: f64, dt: f64) -> usize {
+    (duration / dt - 1e-9).ceil().max(1.0) as usize
 }
 
 /// Fewest time steps an axle may take to cross the deck: a peak sampled this coarsely is off

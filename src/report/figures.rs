@@ -1,10 +1,10 @@
 //! The seed paper's figures (Esmailzadeh & Jalili 2003, Figs. 3–19) from vbi's own runs.
 
 use crate::error::{Result, VbiError};
-use crate::fe::coupled::RunResult;
 use crate::model::scenario::{Method, Scenario};
 use crate::model::vehicle::{QuarterCar, Vehicle};
 use crate::report::plot::{LinePlot, Series, Waterfall};
+use crate::results::run_result::RunResult;
 use crate::studies::sweep::SweepResult;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};

@@ -528,7 +528,7 @@ pub fn csv_bytes(header: &[String], rows: impl Iterator<Item = Vec<String>>) -> 
 pub fn run_files(
     dir: &Path,
     speed_kmh: f64,
-    res: &crate::fe::coupled::RunResult,
+    res: &crate::results::run_result::RunResult,
     statics: Option<(f64, f64)>,
 ) -> Vec<(PathBuf, Vec<u8>)> {
     use crate::report::tables;

@@ -3,7 +3,7 @@
 //! documents. `output::run_files` and `output::sweep_files` render these, so a caller holding
 //! the arrays (the Python package) sees exactly what the files hold, at full precision.
 
-use crate::fe::coupled::RunResult;
+use crate::results::run_result::RunResult;
 use crate::studies::sweep::SweepResult;
 use std::borrow::Cow;
 

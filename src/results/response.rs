@@ -3,8 +3,8 @@
 //! signed extremes: the largest sagging and hogging moments, upward and downward deflections
 //! and the extreme shears.
 
-use crate::fe::coupled::RunResult;
 use crate::results::run_result::Extremes;
+use crate::results::run_result::RunResult;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Peak {

@@ -162,7 +162,7 @@ fn shape(sc: &Scenario) -> Result<Shape> {
     let mesh = &sc.bridge.mesh;
     let t_exit = crate::model::run_params::exit_time(p, mesh.length() + veh.length())?;
     let duration = t_exit + p.after_exit;
-    let steps = (duration / p.dt).ceil().max(1.0);
+    let steps = p.steps(duration) as f64;
     let (np, nv, na) = (
         p.probes.len() as f64,
         veh.dofs() as f64,
@@ -307,7 +307,7 @@ pub fn sweep(
 pub fn refined_crossing(sc: &Scenario, elements: usize, spans: usize, dt: f64) -> Result<Estimate> {
     let s = shape(sc)?;
     let nodes = (elements * spans) as f64 + 1.0;
-    let steps = ((s.duration / dt).ceil()).max(1.0);
+    let steps = crate::model::run_params::step_count(s.duration, dt) as f64;
     let dofs = 2.0 * nodes;
     let record = (steps + 1.0) * s.recorded * 8.0;
     Ok(Estimate {

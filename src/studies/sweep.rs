@@ -74,7 +74,7 @@ pub struct SweepPoint {
     pub maxima: Maxima,
     /// the first instant a tyre would pull on the road at this speed (the run keeps it in
     /// contact, as the seed does, so the result is suspect from there on)
-    pub contact_loss: Option<crate::fe::coupled::ContactLoss>,
+    pub contact_loss: Option<crate::results::run_result::ContactLoss>,
     /// a run of the Brent refinement, not of the grid
     pub refined: bool,
     /// ISO 2631-1 weighted r.m.s. at the seats while the vehicle is on the bridge, m/s²

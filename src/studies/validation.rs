@@ -9,12 +9,12 @@
 //! `m_maxmax` (relative difference), and `frequency:K` (mode K, FE against the closed form).
 
 use crate::error::{Result, VbiError};
-use crate::fe::coupled::RunResult;
 use crate::input::case::{Case, CaseSource};
 use crate::input::diagnostics::{key_line, parse_toml};
 use crate::model::scenario::{BridgeModel, Method, Scenario};
 use crate::model::vehicle::Vehicle;
 use crate::reference::analytic::{self, HingedBeam};
+use crate::results::run_result::RunResult;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -324,9 +324,11 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
         damping: b.c,
     };
     let p = &sc.params;
-    let t_exit =
-        crate::fe::coupled::exit_time(p, b.length + offsets.iter().cloned().fold(0.0, f64::max))?;
-    let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
+    let t_exit = crate::model::run_params::exit_time(
+        p,
+        b.length + offsets.iter().cloned().fold(0.0, f64::max),
+    )?;
+    let steps = p.steps(t_exit + p.after_exit);
     let times: Vec<f64> = (0..=steps).map(|k| k as f64 * p.dt).collect();
     // Frýba's series runs left to right; the hinged uniform beam is symmetric, so a crossing
     // from the right is the same series at the mirrored probe
@@ -368,8 +370,8 @@ fn quasi_static(sc: &Scenario) -> Result<Solved> {
         .map_err(|e| VbiError::Numerical(format!("static reference: {e}")))?;
     let mut recovery = crate::fe::recovery::Recovery::new(mesh, &sys);
     let p = &sc.params;
-    let t_exit = crate::fe::coupled::exit_time(p, mesh.length() + veh.length())?;
-    let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
+    let t_exit = crate::model::run_params::exit_time(p, mesh.length() + veh.length())?;
+    let steps = p.steps(t_exit + p.after_exit);
     let mut out = Solved {
         times: vec![],
         deflection: vec![],

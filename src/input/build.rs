@@ -1,0 +1,250 @@
+//! From a validated case to the physical model: the bridge (mesh, damping options) and the
+//! scenario of a crossing (vehicles, road, run settings), with the case's located errors and
+//! the warnings a user should see.
+
+use crate::error::Result;
+use crate::input::case::{Case, RayleighSpec};
+use crate::input::mesh_file;
+use crate::model::mesh::{Mesh, Section};
+use crate::model::run_params::RunParams;
+use crate::model::scenario::{fastest_mode, highest_omega, BridgeModel, Rayleigh, Scenario};
+use crate::model::traffic::{PlacedVehicle, Placement};
+use crate::model::vehicle::VehicleSystem;
+
+impl Rayleigh {
+    fn from_spec(r: &RayleighSpec) -> Rayleigh {
+        match r.ratio {
+            Some(ratio) => Rayleigh::Ratio {
+                ratio,
+                modes: r.modes.unwrap_or([1, 2]),
+            },
+            None => Rayleigh::Coefficients {
+                alpha: r.alpha.unwrap_or(0.0),
+                beta: r.beta.unwrap_or(0.0),
+            },
+        }
+    }
+}
+
+impl BridgeModel {
+    pub fn from_case(case: &Case) -> Result<BridgeModel> {
+        let b = &case.bridge;
+        let mesh = match &b.mesh {
+            Some(path) => mesh_file::load(&case.source.resolve(path))?,
+            None => {
+                // validate() has checked that every key below is present and physical
+                let section = Section {
+                    ei: b.e.unwrap_or_default() * b.i.unwrap_or_default(),
+                    mass: b.mass_per_length.unwrap_or_default(),
+                    damping: b.damping_per_length.unwrap_or(0.0),
+                };
+                let supports: Vec<_> = b.supports.iter().flatten().map(|s| s.0).collect();
+                let spans = b.spans.clone().unwrap_or_default();
+                Mesh::uniform(
+                    &spans,
+                    &supports,
+                    section,
+                    b.elements_per_span.unwrap_or(1) as usize,
+                )
+            }
+        };
+        let rayleigh = b.rayleigh.as_ref().map(Rayleigh::from_spec);
+        if let Some(Rayleigh::Ratio { modes: [i, j], .. }) = rayleigh {
+            let dofs = crate::fe::assembly::DofMap::new(&mesh).count;
+            if i.max(j) > dofs {
+                return Err(case.error(
+                    "bridge.rayleigh.modes",
+                    format!(
+                        "= [{i}, {j}]: mode {} requested but the mesh has only {dofs} free DOFs",
+                        i.max(j)
+                    ),
+                ));
+            }
+        }
+        Ok(BridgeModel { mesh, rayleigh })
+    }
+}
+
+impl Scenario {
+    /// Build from a validated case; `speed_kmh` overrides `run.speed_kmh`.
+    pub fn from_case(case: &Case, speed_kmh: Option<f64>) -> Result<Scenario> {
+        use crate::error::VbiError;
+        let bridge = BridgeModel::from_case(case)?;
+        let vehicle = case.vehicle_model.clone().ok_or_else(|| {
+            case.error( "vehicle", "missing: a crossing needs a [vehicle] table, e.g. model = \"half-car\" with preset = \"seed-half-car\"")
+        })?;
+        let run = case.run.clone().unwrap_or_default();
+        let speed = speed_kmh.or(run.speed_kmh).unwrap_or(72.0);
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(case.error(
+                "run.speed_kmh",
+                format!("= {speed}: expected a speed > 0 km/h"),
+            ));
+        }
+        let mesh = &bridge.mesh;
+        if let Some(mode) = mesh.rigid_body_mode() {
+            return Err(case.error(
+                "bridge.supports",
+                format!("leave a rigid-body mode free: {mode}"),
+            ));
+        }
+        let built = vehicle.build(run.gravity.unwrap_or(9.81));
+        if matches!(vehicle, crate::model::vehicle::Vehicle::HalfCar(_))
+            && built.length() >= mesh.length()
+        {
+            return Err(case.error("vehicle.b1",
+                format!(
+                    "the half-car's wheelbase b1 + b2 = {} m is not shorter than the bridge ({} m): the seed's contact stages (eq. 21) assume both axles fit on the deck",
+                    built.length(),
+                    mesh.length()
+                ),
+            ));
+        }
+        let deck = mesh.length();
+        let road = match &case.road {
+            None => crate::model::road::Road::Smooth,
+            Some(r) => match r.profile.as_str() {
+                "iso8608" => {
+                    let class = r
+                        .class
+                        .as_deref()
+                        .and_then(|c| c.chars().next())
+                        .unwrap_or('A');
+                    crate::model::road::Road::iso8608(class, r.seed.unwrap_or(1), deck)
+                        .ok_or_else(|| case.error("road.class", "expected \"A\" to \"H\""))?
+                }
+                "file" => crate::model::road::Road::from_csv(
+                    &case.source.resolve(r.path.as_deref().unwrap_or("")),
+                    deck,
+                )?,
+                _ => crate::model::road::Road::Smooth,
+            },
+        };
+        let probes = run.probes.clone().unwrap_or_else(|| mesh.span_midpoints());
+        for &x in &probes {
+            if mesh.locate(x).is_none() {
+                return Err(case.error(
+                    "run.probes",
+                    format!(
+                        "probe at {x} m is off the bridge ({} m to {} m)",
+                        mesh.start(),
+                        mesh.end()
+                    ),
+                ));
+            }
+        }
+        let params = crate::model::run_params::RunParams {
+            speed: speed / 3.6,
+            acceleration: run.acceleration.unwrap_or(0.0),
+            dt: run.dt.unwrap_or(1e-3),
+            beta: run.beta.unwrap_or(0.25),
+            gamma: run.gamma.unwrap_or(0.5),
+            after_exit: run.after_exit.unwrap_or(0.0),
+            gravity: run.gravity.unwrap_or(9.81),
+            probes,
+            convective: run.convective.unwrap_or(true),
+            record_energy: false,
+            snapshot_every: 0,
+            histories: true,
+            envelope_spacing: None,
+            direction: run.direction.unwrap_or_default(),
+            refine: None,
+        };
+        params.validate().map_err(|e| match e {
+            VbiError::Input { key, message, .. } => case.error(&key, message),
+            other => other,
+        })?;
+        // a decelerating vehicle must still leave the bridge
+        crate::model::run_params::exit_time(&params, mesh.length() + built.length()).map_err(
+            |e| match e {
+                VbiError::Input { key, message, .. } => case.error(&key, message),
+                other => other,
+            },
+        )?;
+        let steps_on_deck = crate::model::run_params::check_resolution(&params, mesh.length())
+            .map_err(|e| match e {
+                VbiError::Input { key, message, .. } => case.error(&key, message),
+                other => other,
+            })?;
+        let warnings = warnings(&params, mesh, &built, steps_on_deck);
+        let placement = Placement {
+            entry_time: 0.0,
+            direction: params.direction,
+        };
+        Ok(Scenario {
+            bridge,
+            vehicles: vec![PlacedVehicle { vehicle, placement }],
+            road,
+            params,
+            warnings,
+        })
+    }
+}
+
+/// The remarks a user should see about the run's time step and Newmark parameters.
+fn warnings(
+    params: &RunParams,
+    mesh: &Mesh,
+    built: &VehicleSystem,
+    steps_on_deck: f64,
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if steps_on_deck < crate::model::run_params::WARN_STEPS_ON_DECK {
+        warnings.push(format!(
+            "run.dt = {} s gives only {steps_on_deck:.0} steps while an axle crosses the deck: peaks between samples are missed by up to {:.1e} (relative); dt <= {:.3e} s keeps that below 1.2e-4",
+            params.dt,
+            1.0 - (std::f64::consts::PI / steps_on_deck).cos(),
+            params.dt * steps_on_deck / crate::model::run_params::WARN_STEPS_ON_DECK
+        ));
+    }
+    let nm = params.newmark();
+    match nm.critical_omega_dt() {
+        Some(0.0) => warnings.push(format!(
+            "Newmark gamma = {} < 0.5 adds negative damping: every mode grows, whatever dt; use gamma = 0.5, beta = 0.25",
+            params.gamma
+        )),
+        Some(omega_dt) => {
+            let w = highest_omega(mesh, built);
+            let dt_max = omega_dt / w;
+            let over = if params.dt >= dt_max {
+                format!(", and run.dt = {} s is above that, so the run may blow up", params.dt)
+            } else {
+                String::new()
+            };
+            warnings.push(format!(
+                "Newmark beta = {}, gamma = {} is only conditionally stable (unconditional needs gamma >= 0.5 and beta >= (gamma + 0.5)^2/4): it needs omega dt < {omega_dt:.3}; the stiffest element's mode (omega <= {w:.4e} rad/s) needs dt < {dt_max:.3e} s{over}",
+                params.beta, params.gamma
+            ));
+        }
+        None if !nm.unconditionally_stable() => warnings.push(format!(
+            "Newmark beta = {}, gamma = {} lies outside the unconditionally stable range (gamma >= 0.5 and beta >= (gamma + 0.5)^2/4)",
+            params.beta, params.gamma
+        )),
+        None => {}
+    }
+    if let Some((f, t)) = fastest_mode(built) {
+        if params.dt > t / 10.0 {
+            let w = 2.0 * std::f64::consts::PI * f;
+            warnings.push(format!(
+                "run.dt = {} s is coarse for the vehicle's fastest mode ({f:.3} Hz, period {t:.4} s): Newmark's average acceleration stays stable but lengthens that period by about {:.1} %; dt = {:.2e} s (period/20) resolves it",
+                params.dt,
+                100.0 * (w * params.dt).powi(2) / 12.0,
+                t / 20.0
+            ));
+        }
+    }
+    warnings
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seed_case_builds_a_100_element_simply_supported_bridge() {
+        let m = BridgeModel::from_case(&Case::seed()).unwrap();
+        assert_eq!(m.mesh.element_count(), 100);
+        assert_eq!(m.mesh.length(), 100.0);
+        assert!((m.mesh.sections[0].ei - 207e9 * 0.174).abs() < 1.0);
+    }
+}
