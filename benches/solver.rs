@@ -15,6 +15,7 @@ const SEED: Section = Section {
     ei: 207e9 * 0.174,
     mass: 20_000.0,
     damping: 1750.0,
+    beam: vbi::Beam::EulerBernoulli,
 };
 
 fn seed_mesh(n: usize) -> Mesh {

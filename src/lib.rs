@@ -25,7 +25,7 @@ pub use input::case::{Case, CaseSource, MAX_ELEMENTS, SEED_CASE};
 pub use modal::dopri::DopriParams;
 pub use modal::integrator::{simulate_modal, ModalBasis};
 pub use model::direction::Direction;
-pub use model::mesh::{Mesh, Section};
+pub use model::mesh::{Beam, Mesh, Section};
 pub use model::road::Road;
 pub use model::run_params::RunParams;
 pub use model::scenario::{fastest_mode, BridgeModel, Method, Scenario};

@@ -24,6 +24,7 @@ fn bridge(n: usize) -> (Mesh, BridgeSystem) {
         ei: EI,
         mass: RHO,
         damping: C,
+        beam: Default::default(),
     };
     let mesh = Mesh::uniform(&[L], &[Support::Pinned, Support::Pinned], sec, n);
     let sys = BridgeSystem::assemble(&mesh);

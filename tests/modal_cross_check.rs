@@ -15,6 +15,7 @@ const SEC: Section = Section {
     ei: 207e9 * 0.174,
     mass: 20_000.0,
     damping: 1750.0,
+    beam: vbi::Beam::EulerBernoulli,
 };
 
 fn rel_l2(a: &[f64], b: &[f64]) -> f64 {

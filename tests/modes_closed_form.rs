@@ -11,6 +11,7 @@ const SEC: Section = Section {
     ei: 207e9 * 0.174,
     mass: 20_000.0,
     damping: 0.0,
+    beam: vbi::Beam::EulerBernoulli,
 };
 
 fn fe_hz(mesh: &Mesh, count: usize) -> Vec<f64> {

@@ -23,6 +23,7 @@ fn bridge(n: usize, damping: f64) -> (Mesh, BridgeSystem) {
             ei: EI,
             mass: RHO,
             damping,
+            beam: Default::default(),
         },
         n,
     );

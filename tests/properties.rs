@@ -55,7 +55,12 @@ fn symmetric_mesh_strategy() -> impl Strategy<Value = Mesh> {
                 nodes,
                 sections: secs
                     .into_iter()
-                    .map(|(ei, mass, damping)| Section { ei, mass, damping })
+                    .map(|(ei, mass, damping)| Section {
+                        ei,
+                        mass,
+                        damping,
+                        beam: Default::default(),
+                    })
                     .collect(),
                 supports,
             }
@@ -112,7 +117,12 @@ fn mesh_strategy() -> impl Strategy<Value = Mesh> {
             }
             let sections = secs
                 .into_iter()
-                .map(|(ei, mass, damping)| Section { ei, mass, damping })
+                .map(|(ei, mass, damping)| Section {
+                    ei,
+                    mass,
+                    damping,
+                    beam: Default::default(),
+                })
                 .collect();
             let last = nodes.len() - 1;
             Mesh {
@@ -151,7 +161,7 @@ proptest! {
 
     #[test]
     fn moving_force_response_is_linear_in_the_loads(scale in 0.1f64..10.0, speed in 5.0f64..40.0) {
-        let mesh = Mesh::uniform(&[30.0], &[Support::Pinned, Support::Pinned], Section { ei: 1e9, mass: 5e3, damping: 100.0 }, 12);
+        let mesh = Mesh::uniform(&[30.0], &[Support::Pinned, Support::Pinned], Section { ei: 1e9, mass: 5e3, damping: 100.0, beam: Default::default() }, 12);
         let sys = BridgeSystem::assemble(&mesh);
         let p = RunParams { speed, dt: 2e-3, probes: vec![11.0], ..Default::default() };
         let run = |loads: Vec<f64>| {
@@ -190,7 +200,7 @@ proptest! {
 
     #[test]
     fn a_damped_bridge_never_gains_energy_in_free_vibration(c in 10.0f64..5e3, load in 1e4f64..1e6) {
-        let mesh = Mesh::uniform(&[40.0], &[Support::Pinned, Support::Pinned], Section { ei: 5e9, mass: 8e3, damping: c }, 16);
+        let mesh = Mesh::uniform(&[40.0], &[Support::Pinned, Support::Pinned], Section { ei: 5e9, mass: 8e3, damping: c, beam: Default::default() }, 16);
         let sys = BridgeSystem::assemble(&mesh);
         let p = RunParams { speed: 30.0, dt: 2e-3, after_exit: 2.0, probes: vec![20.0], record_energy: true, ..Default::default() };
         let v = Vehicle::MovingForce(MovingForce { loads: vec![load], offsets: vec![0.0] }).build(9.81);
@@ -240,7 +250,7 @@ proptest! {
     /// The same mirror property for the modal (Galerkin) path on a hinged uniform beam.
     #[test]
     fn modal_right_to_left_is_the_mirror_of_left_to_right(speed in 10.0f64..35.0, probe in 0.1f64..0.9) {
-        let mesh = Mesh::uniform(&[40.0], &[Support::Pinned, Support::Pinned], Section { ei: 3e9, mass: 6e3, damping: 200.0 }, 8);
+        let mesh = Mesh::uniform(&[40.0], &[Support::Pinned, Support::Pinned], Section { ei: 3e9, mass: 6e3, damping: 200.0, beam: Default::default() }, 8);
         let basis = ModalBasis::for_mesh(&mesh, 6).unwrap();
         let vehicle = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
         let p = RunParams { speed, dt: 2e-3, probes: vec![40.0 * probe], ..Default::default() };

@@ -24,6 +24,7 @@ fn slow_crossing(spans: &[f64], per_span: usize) -> RunResult {
             ei: EI,
             mass: RHO,
             damping: 10_600.0,
+            beam: Default::default(),
         },
         per_span,
     );

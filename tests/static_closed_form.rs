@@ -17,6 +17,7 @@ fn mesh(a: Support, b: Support, n: usize) -> Mesh {
             ei: EI,
             mass: 20_000.0,
             damping: 0.0,
+            beam: Default::default(),
         },
         n,
     )
@@ -138,6 +139,7 @@ fn uniform_viscous_damping_is_detected_as_mass_proportional() {
             ei: EI,
             mass: 20_000.0,
             damping: 1750.0,
+            beam: Default::default(),
         },
         10,
     );

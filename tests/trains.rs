@@ -21,6 +21,7 @@ fn hslm_a1_on_a_simply_supported_span_matches_frybas_series() {
             ei,
             mass: rho,
             damping: c,
+            beam: Default::default(),
         },
         40,
     );

@@ -15,6 +15,7 @@ fn bridge() -> (Mesh, BridgeSystem) {
         ei: 207e9 * 0.174,
         mass: 20_000.0,
         damping: 1750.0,
+        beam: Default::default(),
     };
     let mesh = Mesh::uniform(&[100.0], &[Support::Pinned, Support::Pinned], sec, 50);
     let sys = BridgeSystem::assemble(&mesh);

@@ -5,7 +5,7 @@
 //! `K + a0 M + a1 C` is a plain loop over three arrays. The assembler knows no physics beyond
 //! calling `element`.
 
-use crate::fe::element;
+use crate::fe::element::Element;
 use crate::model::mesh::Mesh;
 
 /// Global equation number of each nodal DOF (deflection, rotation); `None` where a support
@@ -109,11 +109,8 @@ impl BridgeSystem {
             c_base: Vec::new(),
         };
         for e in 0..mesh.element_count() {
-            let h = mesh.element_length(e);
-            let sec = mesh.sections[e];
-            let ke = element::stiffness(sec.ei, h);
-            let me = element::consistent(sec.mass, h);
-            let ce = element::consistent(sec.damping, h);
+            let el = Element::of(mesh, e);
+            let (ke, me, ce) = (el.stiffness(), el.mass(), el.damping());
             let map = sys.dofs.element(e);
             for (a, ra) in map.iter().enumerate() {
                 for (b, cb) in map.iter().enumerate() {
@@ -243,7 +240,7 @@ fn pattern(mesh: &Mesh, dofs: &DofMap) -> (Vec<usize>, Vec<usize>) {
 }
 
 impl BridgeSystem {
-    /// `out = K x`, element by element in deformation form (`element::end_forces`) plus the
+    /// `out = K x`, element by element in deformation form (`Element::end_forces`) plus the
     /// support springs. Unlike the sparse product over the assembled K, whose entries were
     /// rounded when the elements were summed, it keeps rigid-body motions force-free to the
     /// last bit; its round-off is of the order of the forces, not of EI/h³·|x|. This is what
@@ -253,7 +250,7 @@ impl BridgeSystem {
         for e in 0..mesh.element_count() {
             let map = self.dofs.element(e);
             let u = map.map(|d| d.map_or(0.0, |i| x[i]));
-            let f = element::end_forces(mesh.sections[e].ei, mesh.element_length(e), &u);
+            let f = Element::of(mesh, e).end_forces(&u);
             for k in 0..4 {
                 if let Some(i) = map[k] {
                     out[i] += f[k];
@@ -305,7 +302,7 @@ impl BridgeSystem {
         let mut sum = 0.0;
         for e in 0..mesh.element_count() {
             let u = self.dofs.gather(e, x);
-            sum += element::bending_form(mesh.sections[e].ei, mesh.element_length(e), &u);
+            sum += Element::of(mesh, e).bending_form(&u);
         }
         for &(node, s) in &mesh.supports {
             for (k, spring) in s.springs().iter().enumerate() {
@@ -329,6 +326,7 @@ mod tests {
             ei: 2.0e9,
             mass: 500.0,
             damping: 10.0,
+            beam: Default::default(),
         };
         Mesh::uniform(&[12.0], &supports, sec, n)
     }

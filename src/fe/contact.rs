@@ -2,7 +2,7 @@
 //! carry its force to the element DOFs and read the road point's kinematics from them.
 
 use crate::fe::assembly::DofMap;
-use crate::fe::element;
+use crate::fe::element::Element;
 use crate::model::mesh::Mesh;
 
 /// An axle's contact point on the bridge at one instant.
@@ -22,7 +22,7 @@ impl ContactPoint {
     /// The point at `x`, or `None` off the bridge (the seed's D = 0 stages, eq. 21).
     pub fn at(mesh: &Mesh, dofs: &DofMap, x: f64) -> Option<ContactPoint> {
         let loc = mesh.locate(x)?;
-        let sh = element::shape(loc.s, loc.h);
+        let sh = Element::at(mesh, &loc).shape(loc.s);
         let pad = dofs.count;
         Some(ContactPoint {
             element: loc.element,
@@ -58,6 +58,7 @@ mod tests {
                 ei: 1.0,
                 mass: 1.0,
                 damping: 0.0,
+                beam: Default::default(),
             },
             5,
         );

@@ -12,7 +12,7 @@
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::contact::ContactPoint;
-use crate::fe::element;
+use crate::fe::element::Element;
 use crate::fe::factor::SpdFactor;
 use crate::fe::newmark::Newmark;
 use crate::fe::recovery::{PointLoad, Recovery};
@@ -63,15 +63,13 @@ impl Probe {
         let parts = elems
             .into_iter()
             .map(|(e, s)| {
-                let sh = element::shape(s, mesh.element_length(e));
-                let ei = mesh.sections[e].ei;
-                let v3 = element::third_derivative(mesh.element_length(e)).map(|v| -ei * v * w);
+                let el = Element::of(mesh, e);
                 (
                     e,
                     sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
-                    sh.n,
-                    sh.ddn.map(|v| -ei * v * w),
-                    v3,
+                    el.shape(s).n,
+                    el.moment_row(s).map(|v| v * w),
+                    el.shear_row(s).map(|v| v * w),
                     w,
                 )
             })

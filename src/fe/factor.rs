@@ -325,6 +325,7 @@ mod tests {
                 ei: 3e8,
                 mass: 100.0,
                 damping: 0.0,
+                beam: Default::default(),
             },
             9,
         );
@@ -360,6 +361,7 @@ mod tests {
                 ei: 1.0,
                 mass: 1.0,
                 damping: 0.0,
+                beam: Default::default(),
             },
             4,
         );
@@ -382,6 +384,7 @@ mod tests {
         ei: 207e9 * 0.174,
         mass: 20_000.0,
         damping: 1750.0,
+        beam: crate::model::mesh::Beam::EulerBernoulli,
     };
 
     /// The seed bridge, a two-span bridge on an elastic middle support, a cantilever.
@@ -639,6 +642,7 @@ mod tests {
                 ei: 1e6,
                 mass: 10.0,
                 damping: 0.0,
+                beam: Default::default(),
             },
             5,
         );

@@ -10,6 +10,7 @@
 //! pinned or free end the nodal equation makes f_θ the applied moment, zero, to round-off.
 
 use crate::fe::assembly::BridgeSystem;
+use crate::fe::element::Element;
 use crate::model::mesh::Mesh;
 
 /// A point force on the deck at one instant: its element, the shape functions N at the point,
@@ -24,25 +25,13 @@ pub struct PointLoad {
 #[derive(Debug, Clone)]
 struct ElementData {
     dofs: [usize; 4],
-    /// EI/h and 1/h (the deformation form of `element::end_forces`, without its divisions)
-    ei_h: f64,
+    element: Element,
+    /// 1/h, for the end forces without their divisions (`Element::end_forces_inv`)
     inv_h: f64,
-    h: f64,
-    /// ρh/420 and (c + αρ)h/420: Mₑ and Cₑ (viscous c plus α M) share the consistent
-    /// pattern of Przemieniecki's eq. 11.32, so Mₑü + Cₑu̇ = P(ρü + (c + αρ)u̇)·h/420
+    /// the consistent scales of ρ and c + αρ: Mₑ and Cₑ (viscous c plus α M) share the
+    /// element's consistent pattern P, so Mₑü + Cₑu̇ = P(sₘ ü + s_c u̇)
     mass: f64,
     damping: f64,
-}
-
-/// The consistent pattern P (h/420 factored out) applied to `g`.
-#[inline]
-fn consistent_pattern(h: f64, g: &[f64; 4]) -> [f64; 4] {
-    [
-        156.0 * g[0] + 22.0 * h * g[1] + 54.0 * g[2] - 13.0 * h * g[3],
-        h * (22.0 * g[0] + 4.0 * h * g[1] + 13.0 * g[2] - 3.0 * h * g[3]),
-        54.0 * g[0] + 13.0 * h * g[1] + 156.0 * g[2] - 22.0 * h * g[3],
-        h * (-13.0 * g[0] - 3.0 * h * g[1] - 22.0 * g[2] + 4.0 * h * g[3]),
-    ]
 }
 
 /// Per-element data for the recovery, built once per bridge.
@@ -59,14 +48,13 @@ impl Recovery {
         let pad = sys.size();
         let elements = (0..mesh.element_count())
             .map(|e| {
-                let (h, s) = (mesh.element_length(e), mesh.sections[e]);
+                let (element, s) = (Element::of(mesh, e), mesh.sections[e]);
                 ElementData {
                     dofs: sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
-                    ei_h: s.ei / h,
-                    inv_h: 1.0 / h,
-                    h,
-                    mass: s.mass * h / 420.0,
-                    damping: (s.damping + sys.rayleigh_alpha * s.mass) * h / 420.0,
+                    element,
+                    inv_h: 1.0 / element.length(),
+                    mass: element.consistent_scale(s.mass),
+                    damping: element.consistent_scale(s.damping + sys.rayleigh_alpha * s.mass),
                 }
             })
             .collect();
@@ -100,20 +88,10 @@ impl Recovery {
                     u[k] += self.beta * v[k];
                 }
                 let g = [0, 1, 2, 3].map(|k| el.mass * a[k] + el.damping * v[k]);
-                inertia = consistent_pattern(el.h, &g);
+                inertia = el.element.consistent_pattern(&g);
             }
-            // element::end_forces with EI/h and 1/h precomputed
-            let psi = (u[2] - u[0]) * el.inv_h;
-            let (p0, p1) = (u[1] - psi, u[3] - psi);
-            let m0 = el.ei_h * (4.0 * p0 + 2.0 * p1);
-            let m1 = el.ei_h * (2.0 * p0 + 4.0 * p1);
-            let v = (m0 + m1) * el.inv_h;
-            *f = [
-                v + inertia[0],
-                m0 + inertia[1],
-                -v + inertia[2],
-                m1 + inertia[3],
-            ];
+            let k = el.element.end_forces_inv(&u, el.inv_h);
+            *f = [0, 1, 2, 3].map(|i| k[i] + inertia[i]);
         }
         for l in loads {
             for k in 0..4 {
@@ -137,7 +115,6 @@ impl Recovery {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fe::element;
     use crate::model::mesh::Section;
     use crate::model::support::Support;
 
@@ -146,9 +123,18 @@ mod tests {
     #[test]
     fn the_consistent_pattern_is_the_element_mass_matrix() {
         let (h, mu) = (0.7, 3.0);
-        let m = element::consistent(mu, h);
+        let el = Element::new(
+            crate::model::mesh::Section {
+                ei: 1.0,
+                mass: mu,
+                damping: 0.0,
+                beam: Default::default(),
+            },
+            h,
+        );
+        let m = el.mass();
         let g = [0.3, -1.2, 0.8, 2.1];
-        let p = consistent_pattern(h, &g.map(|v| v * mu * h / 420.0));
+        let p = el.consistent_pattern(&g.map(|v| v * el.consistent_scale(mu)));
         for i in 0..4 {
             let mg: f64 = (0..4).map(|j| m[i][j] * g[j]).sum();
             assert!(
@@ -166,6 +152,7 @@ mod tests {
             ei: 2.0e8,
             mass: 100.0,
             damping: 0.0,
+            beam: Default::default(),
         };
         let mesh = Mesh::uniform(&[l], &[Support::Pinned, Support::Pinned], sec, 10);
         let sys = BridgeSystem::assemble(&mesh);
@@ -177,7 +164,7 @@ mod tests {
         let loc = mesh.locate(a).unwrap();
         let load = PointLoad {
             element: loc.element,
-            n: element::shape(loc.s, loc.h).n,
+            n: Element::at(&mesh, &loc).shape(loc.s).n,
             force: -p,
         };
         let mut rec = Recovery::new(&mesh, &sys);

@@ -12,7 +12,7 @@
 //! the result is the residual as if computed in twice the working precision.
 
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::element;
+use crate::fe::element::Element;
 use crate::model::mesh::Mesh;
 
 /// An element's stiffness matrix and its four equation numbers.
@@ -51,12 +51,7 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
 impl<'a> ShiftedOperator<'a> {
     pub fn new(sys: &'a BridgeSystem, mesh: &Mesh, sigma: f64) -> ShiftedOperator<'a> {
         let elements = (0..mesh.element_count())
-            .map(|e| {
-                (
-                    element::stiffness(mesh.sections[e].ei, mesh.element_length(e)),
-                    sys.dofs.element(e),
-                )
-            })
+            .map(|e| (Element::of(mesh, e).stiffness(), sys.dofs.element(e)))
             .collect();
         let mut springs = Vec::new();
         for &(node, s) in &mesh.supports {
@@ -69,14 +64,7 @@ impl<'a> ShiftedOperator<'a> {
             }
         }
         let curvature = (0..mesh.element_count())
-            .map(|e| {
-                let h = mesh.element_length(e);
-                (
-                    element::shape(0.0, h).ddn,
-                    element::shape(1.0, h).ddn,
-                    mesh.sections[e].ei * h,
-                )
-            })
+            .map(|e| Element::of(mesh, e).end_curvature_rows())
             .collect();
         ShiftedOperator {
             sys,
@@ -170,6 +158,7 @@ mod tests {
             ei: 207e9 * 0.174,
             mass: 20_000.0,
             damping: 0.0,
+            beam: Default::default(),
         };
         let mesh = Mesh::uniform(&[100.0], &[Support::Free, Support::Free], sec, 3000);
         let sys = BridgeSystem::assemble(&mesh);

@@ -2,7 +2,7 @@
 
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::element;
+use crate::fe::element::Element;
 use crate::fe::factor::SpdFactor;
 use crate::fe::recovery::{PointLoad, Recovery};
 use crate::model::mesh::Mesh;
@@ -13,7 +13,7 @@ pub fn add_point_load(mesh: &Mesh, sys: &BridgeSystem, x: f64, p: f64, f: &mut [
     let Some(loc) = mesh.locate(x) else {
         return false;
     };
-    let sh = element::shape(loc.s, loc.h);
+    let sh = Element::at(mesh, &loc).shape(loc.s);
     for (k, d) in sys.dofs.element(loc.element).iter().enumerate() {
         if let Some(i) = d {
             f[*i] += p * sh.n[k];
@@ -26,7 +26,7 @@ pub fn add_point_load(mesh: &Mesh, sys: &BridgeSystem, x: f64, p: f64, f: &mut [
 pub fn uniform_load(mesh: &Mesh, sys: &BridgeSystem, q: f64) -> Vec<f64> {
     let mut f = vec![0.0; sys.size()];
     for e in 0..mesh.element_count() {
-        let fe = element::uniform_load(q, mesh.element_length(e));
+        let fe = Element::of(mesh, e).uniform_load(q);
         for (k, d) in sys.dofs.element(e).iter().enumerate() {
             if let Some(i) = d {
                 f[*i] += fe[k];
@@ -217,18 +217,16 @@ pub fn solve(mesh: &Mesh, sys: &BridgeSystem, f: &[f64]) -> Result<Vec<f64>> {
 /// Deflection at `x` from the nodal solution (Hermite interpolation).
 pub fn deflection_at(mesh: &Mesh, sys: &BridgeSystem, u: &[f64], x: f64) -> Option<f64> {
     let loc = mesh.locate(x)?;
-    let sh = element::shape(loc.s, loc.h);
+    let sh = Element::at(mesh, &loc).shape(loc.s);
     let ue = sys.dofs.gather(loc.element, u);
     Some(sh.n.iter().zip(ue).map(|(a, b)| a * b).sum())
 }
 
-/// Bending moment M = −EI w'' at `x` inside the element holding it.
+/// Bending moment at `x` inside the element holding it (`Element::moment`).
 pub fn moment_at(mesh: &Mesh, sys: &BridgeSystem, u: &[f64], x: f64) -> Option<f64> {
     let loc = mesh.locate(x)?;
-    let sh = element::shape(loc.s, loc.h);
     let ue = sys.dofs.gather(loc.element, u);
-    let curv: f64 = sh.ddn.iter().zip(ue).map(|(a, b)| a * b).sum();
-    Some(-mesh.sections[loc.element].ei * curv)
+    Some(Element::at(mesh, &loc).moment(loc.s, &ue))
 }
 
 /// The quasi-static maxima of a crossing: max |y| and max |M| over the nodes and over the axle
@@ -268,7 +266,7 @@ pub fn crossing_maxima(
                 add_point_load(mesh, sys, x, -ax.static_load, &mut f);
                 loads.push(PointLoad {
                     element: loc.element,
-                    n: element::shape(loc.s, loc.h).n,
+                    n: Element::at(mesh, &loc).shape(loc.s).n,
                     force: -ax.static_load,
                 });
             }

@@ -137,6 +137,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
                 ei: s.e * s.i,
                 mass: s.mass_per_length,
                 damping: s.damping_per_length,
+                beam: Default::default(),
             },
         );
     }

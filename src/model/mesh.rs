@@ -2,6 +2,16 @@
 
 use crate::model::support::Support;
 
+/// The beam theory of an element and the section data only it needs. Euler–Bernoulli needs
+/// none beyond `Section`; a shear-deformable theory adds its variant here (κ, G, A) and one
+/// element file in `fe/element/`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Beam {
+    /// plane sections stay normal to the axis: no shear deformation
+    #[default]
+    EulerBernoulli,
+}
+
 /// Section properties of one element (constant over it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Section {
@@ -11,6 +21,8 @@ pub struct Section {
     pub mass: f64,
     /// viscous damping per length c, N s/m² (seed eq. 11)
     pub damping: f64,
+    /// beam theory (Euler–Bernoulli unless a case asks for another)
+    pub beam: Beam,
 }
 
 /// A mesh of 2-node beam elements: element `e` joins nodes `e` and `e + 1`, nodes increase in x.
@@ -183,6 +195,7 @@ mod tests {
             ei: 1.0,
             mass: 1.0,
             damping: 0.0,
+            beam: Beam::EulerBernoulli,
         }
     }
 

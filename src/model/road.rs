@@ -187,23 +187,10 @@ impl Road {
                 let i = xs.partition_point(|&p| p <= x).clamp(1, xs.len() - 1) - 1;
                 let h = xs[i + 1] - xs[i];
                 let t = ((x - xs[i]) / h).clamp(0.0, 1.0);
-                let (t2, t3) = (t * t, t * t * t);
-                let (m0, m1) = (slope[i] * h, slope[i + 1] * h);
-                let val = (2.0 * t3 - 3.0 * t2 + 1.0) * r[i]
-                    + (t3 - 2.0 * t2 + t) * m0
-                    + (-2.0 * t3 + 3.0 * t2) * r[i + 1]
-                    + (t3 - t2) * m1;
-                let d1 = ((6.0 * t2 - 6.0 * t) * r[i]
-                    + (3.0 * t2 - 4.0 * t + 1.0) * m0
-                    + (-6.0 * t2 + 6.0 * t) * r[i + 1]
-                    + (3.0 * t2 - 2.0 * t) * m1)
-                    / h;
-                let d2 = ((12.0 * t - 6.0) * r[i]
-                    + (6.0 * t - 4.0) * m0
-                    + (-12.0 * t + 6.0) * r[i + 1]
-                    + (6.0 * t - 2.0) * m1)
-                    / (h * h);
-                [val, d1, d2]
+                let nodal = [r[i], slope[i] * h, r[i + 1], slope[i + 1] * h];
+                let [v, d1, d2] = crate::model::hermite::cubic(t)
+                    .map(|b| b.iter().zip(&nodal).map(|(b, f)| b * f).sum::<f64>());
+                [v, d1 / h, d2 / (h * h)]
             }
         }
     }

@@ -60,6 +60,7 @@ impl BridgeModel {
                     ei: b.e.unwrap_or_default() * b.i.unwrap_or_default(),
                     mass: b.mass_per_length.unwrap_or_default(),
                     damping: b.damping_per_length.unwrap_or(0.0),
+                    beam: Default::default(),
                 };
                 let supports: Vec<_> = b.supports.iter().flatten().map(|s| s.0).collect();
                 let spans = b.spans.clone().unwrap_or_default();
@@ -149,10 +150,7 @@ mod tests {
 /// element, `element::highest_omega`) and of the vehicle on rigid ground.
 pub fn highest_omega(mesh: &Mesh, vehicle: &crate::model::vehicle::VehicleSystem) -> f64 {
     let bridge = (0..mesh.element_count())
-        .map(|e| {
-            let s = mesh.sections[e];
-            crate::fe::element::highest_omega(s.ei, s.mass, mesh.element_length(e))
-        })
+        .map(|e| crate::fe::element::Element::of(mesh, e).highest_omega())
         .fold(0.0, f64::max);
     let car = fastest_mode(vehicle).map_or(0.0, |(f, _)| 2.0 * std::f64::consts::PI * f);
     bridge.max(car)

@@ -399,7 +399,7 @@ fn quasi_static(sc: &Scenario) -> Result<Solved> {
                 crate::fe::statics::add_point_load(mesh, &sys, x, -ax.static_load, &mut f);
                 loads.push(crate::fe::recovery::PointLoad {
                     element: loc.element,
-                    n: crate::fe::element::shape(loc.s, loc.h).n,
+                    n: crate::fe::element::Element::at(mesh, &loc).shape(loc.s).n,
                     force: -ax.static_load,
                 });
             }
