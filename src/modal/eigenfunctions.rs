@@ -35,26 +35,19 @@ pub enum ModeFamily {
 }
 
 impl ModeFamily {
-    /// βᵢL, i = 1, 2, … (roots: iπ; cos λ cosh λ = 1; cos λ cosh λ = −1; tan λ = tanh λ)
-    ///
-    /// Frequency equations from Blevins (1979), Table 8-1; each root is found by
-    /// bisection to machine precision on a bracket holding exactly one root.
+    /// βᵢL, i = 1, 2, … (roots: iπ; cos λ cosh λ = 1; cos λ cosh λ = −1; tan λ = tanh λ),
+    /// from `reference::beta_l` (Blevins 1979, Table 8-1): the end of the bisected bracket
+    /// with the smaller residual.
     pub fn lambda(&self, i: usize) -> f64 {
+        use crate::reference::beta_l::FrequencyEquation::*;
         assert!(i >= 1, "mode numbers start at 1");
-        let n = i as f64;
-        match self {
-            Self::PinnedPinned => n * PI,
-            // cos λ = sech λ, root near (i + ½)π.
-            Self::FixedFixed => bisect(
-                |l| l.cos() - 1.0 / l.cosh(),
-                (n + 0.25) * PI,
-                (n + 0.75) * PI,
-            ),
-            // cos λ = −sech λ, root near (i − ½)π.
-            Self::FixedFree => bisect(|l| l.cos() + 1.0 / l.cosh(), (n - 1.0) * PI, n * PI),
-            // sin λ = cos λ tanh λ, root near (i + ¼)π.
-            Self::FixedPinned => bisect(|l| l.sin() - l.cos() * l.tanh(), n * PI, (n + 0.5) * PI),
-        }
+        let eq = match self {
+            Self::PinnedPinned => return i as f64 * PI,
+            Self::FixedFixed => CosCosh,
+            Self::FixedFree => CosCoshNegative,
+            Self::FixedPinned => TanTanh,
+        };
+        eq.root(i).best()
     }
 
     /// [φ, φ', φ''] of mode i at x ∈ [0, L], normalised so that ∫₀ᴸ φᵢ² dx = 1
@@ -151,36 +144,6 @@ impl ModeShape {
             n2 * (ep + em + c - sg * s),
             n3 * (ep - em - s - sg * c),
         ]
-    }
-}
-
-/// Root of `f` in (a, b), given a sign change, bisected until the bracket
-/// cannot shrink further in f64.
-fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let mut fa = f(a);
-    let mut fb = f(b);
-    debug_assert!(fa * fb < 0.0, "bracket [{a}, {b}] holds no sign change");
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if m <= a || m >= b {
-            break;
-        }
-        let fm = f(m);
-        if fm == 0.0 {
-            return m;
-        }
-        if (fm < 0.0) == (fa < 0.0) {
-            a = m;
-            fa = fm;
-        } else {
-            b = m;
-            fb = fm;
-        }
-    }
-    if fa.abs() <= fb.abs() {
-        a
-    } else {
-        b
     }
 }
 

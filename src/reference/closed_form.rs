@@ -5,6 +5,7 @@
 
 use crate::model::mesh::Mesh;
 use crate::model::support::Support;
+use crate::reference::beta_l::{bisect, FrequencyEquation};
 use std::f64::consts::PI;
 
 /// End conditions of a single span with a closed-form frequency equation.
@@ -41,24 +42,17 @@ impl SingleSpan {
         }
     }
 
-    /// λᵢ = βᵢL of the i-th elastic mode, i = 1, 2, …
+    /// λᵢ = βᵢL of the i-th elastic mode, i = 1, 2, … (`beta_l`: free–free shares the
+    /// fixed–fixed equation, pinned–free the fixed–pinned one).
     pub fn lambda(&self, i: usize) -> f64 {
-        let k = i as f64;
-        match self {
-            SingleSpan::PinnedPinned => k * PI,
-            // cos λ cosh λ = 1, written cos λ − 1/cosh λ = 0 to stay finite for high modes
-            SingleSpan::FixedFixed | SingleSpan::FreeFree => bisect(
-                |x| x.cos() - 1.0 / x.cosh(),
-                (k + 0.25) * PI,
-                (k + 0.75) * PI,
-            ),
-            // cos λ cosh λ = −1
-            SingleSpan::FixedFree => bisect(|x| x.cos() + 1.0 / x.cosh(), (k - 1.0) * PI, k * PI),
-            // tan λ = tanh λ
-            SingleSpan::FixedPinned | SingleSpan::PinnedFree => {
-                bisect(|x| x.sin() - x.cos() * x.tanh(), k * PI, (k + 0.5) * PI)
-            }
-        }
+        use FrequencyEquation::*;
+        let eq = match self {
+            SingleSpan::PinnedPinned => Sine,
+            SingleSpan::FixedFixed | SingleSpan::FreeFree => CosCosh,
+            SingleSpan::FixedFree => CosCoshNegative,
+            SingleSpan::FixedPinned | SingleSpan::PinnedFree => TanTanh,
+        };
+        eq.root(i).midpoint()
     }
 }
 
@@ -84,7 +78,7 @@ pub fn equal_pinned_spans(n_spans: usize, count: usize) -> Vec<f64> {
                 x.sin() * coth - x.cos() - c * (csch_sin - 1.0)
             };
             // g(mπ) = c − (−1)^m and g((m+1)π) = c + (−1)^m have opposite signs for |c| < 1.
-            out.push(bisect(g, lo, hi));
+            out.push(bisect(g, lo, hi).midpoint());
         }
         band += 1;
     }
@@ -138,26 +132,6 @@ pub fn frequencies_hz(mesh: &Mesh, count: usize) -> Option<Vec<f64>> {
             .map(scale)
             .collect(),
     )
-}
-
-/// Bisection to machine precision on a bracket with a sign change.
-fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    let mut flo = f(lo);
-    debug_assert!(flo * f(hi) <= 0.0, "no sign change in [{lo}, {hi}]");
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        let fm = f(mid);
-        if (fm < 0.0) == (flo < 0.0) {
-            lo = mid;
-            flo = fm;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
 }
 
 #[cfg(test)]
