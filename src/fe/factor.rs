@@ -84,6 +84,26 @@ impl FactorError {
     }
 }
 
+/// Right-hand sides a sparse solve takes at once unless told otherwise.
+pub const BLOCK_COLUMNS: usize = 16;
+
+/// Factorise `values` (a matrix over the bridge pattern) for up to `cols` right-hand sides;
+/// a failure says `what` is not positive definite, and where and why on the mesh.
+pub fn factor_bridge(
+    mesh: &Mesh,
+    sys: &BridgeSystem,
+    values: &[f64],
+    cols: usize,
+    what: &str,
+) -> crate::error::Result<SpdFactor> {
+    SpdFactor::with_columns(sys, values, cols).map_err(|e| {
+        crate::error::VbiError::Numerical(format!(
+            "{what} is not positive definite {}",
+            e.explain(mesh, sys)
+        ))
+    })
+}
+
 /// Half-bandwidths up to this use the band factor without looking further; a beam numbered
 /// left to right has 3 (2 DOFs per node, elements joining neighbours).
 const BAND_ALWAYS: usize = 8;
@@ -153,10 +173,10 @@ fn first_non_finite(sys: &BridgeSystem, values: &[f64]) -> Option<usize> {
 }
 
 impl SpdFactor {
-    /// Factorise; faer's scratch is sized for solves with up to 16 right-hand sides at once
-    /// (the band factor needs none).
+    /// Factorise; faer's scratch is sized for solves with up to `BLOCK_COLUMNS` right-hand
+    /// sides at once (the band factor needs none).
     pub fn new(sys: &BridgeSystem, values: &[f64]) -> Result<SpdFactor, FactorError> {
-        Self::with_columns(sys, values, 16)
+        Self::with_columns(sys, values, BLOCK_COLUMNS)
     }
 
     pub fn with_columns(

@@ -5,7 +5,7 @@
 use super::{ModeParams, Modes};
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::factor::SpdFactor;
+use crate::fe::factor::{factor_bridge, SpdFactor, BLOCK_COLUMNS};
 use crate::fe::residual::ShiftedOperator;
 use crate::model::mesh::Mesh;
 use nalgebra::DMatrix;
@@ -35,12 +35,7 @@ pub(super) fn subspace(
     // Shift of the order of the fundamental of a free–free beam over the whole length.
     let sigma = shift(mesh);
     let a = sys.combine(&[(1.0, &sys.k), (sigma, &sys.m)]);
-    let mut factor = SpdFactor::new(sys, &a).map_err(|e| {
-        VbiError::Numerical(format!(
-            "modal analysis: K + σM is not positive definite {}",
-            e.explain(mesh, sys)
-        ))
-    })?;
+    let mut factor = factor_bridge(mesh, sys, &a, BLOCK_COLUMNS, "modal analysis: K + σM")?;
     let mut op = ShiftedOperator::new(sys, mesh, sigma);
 
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
