@@ -147,7 +147,7 @@ mod tests {
 }
 
 /// An upper bound (rad/s) on the highest natural frequency of the bridge mesh (its stiffest
-/// element, `element::highest_omega`) and of the vehicle on rigid ground.
+/// element, `Element::highest_omega`) and of the vehicle on rigid ground.
 pub fn highest_omega(mesh: &Mesh, vehicle: &crate::model::vehicle::VehicleSystem) -> f64 {
     let bridge = (0..mesh.element_count())
         .map(|e| crate::fe::element::Element::of(mesh, e).highest_omega())
