@@ -182,17 +182,13 @@ pub fn estimated_contraction(mesh: &Mesh) -> f64 {
         .map(|w| w[1] - w[0])
         .fold(0.0, f64::max)
         .max(if xs.len() < 2 { mesh.length() } else { 0.0 });
-    let h = (0..mesh.element_count())
-        .map(|e| mesh.element_length(e))
-        .fold(f64::INFINITY, f64::min);
+    let h = mesh.shortest_element();
     9.4e-18 * (span / h).powi(4)
 }
 
 /// Why a mesh is refused: its conditioning, and the element length that would be accepted.
 pub fn conditioning_limit(mesh: &Mesh, contraction: f64) -> String {
-    let h = (0..mesh.element_count())
-        .map(|e| mesh.element_length(e))
-        .fold(f64::INFINITY, f64::min);
+    let h = mesh.shortest_element();
     // the round-off grows like (L/h)⁴: the element length at which it is MAX_CONTRACTION / 2
     let h_ok = h * (contraction / (0.5 * MAX_CONTRACTION)).powf(0.25);
     format!(

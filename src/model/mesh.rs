@@ -90,6 +90,13 @@ impl Mesh {
         self.nodes[e + 1] - self.nodes[e]
     }
 
+    /// The length of the shortest element, m.
+    pub fn shortest_element(&self) -> f64 {
+        (0..self.element_count())
+            .map(|e| self.element_length(e))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The element holding `x` and the local coordinate there; `None` off the bridge.
     /// A point on an interior node belongs to the element on its right.
     pub fn locate(&self, x: f64) -> Option<Location> {

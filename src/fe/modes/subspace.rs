@@ -56,9 +56,7 @@ pub(super) fn subspace(
     let mut prev = vec![f64::INFINITY; p];
     let mut rq = vec![0.0; p];
     // Rayleigh quotients jitter by the solves' floor ε²(L/h)⁴: no tighter test than 10 times it
-    let h = (0..mesh.element_count())
-        .map(|e| mesh.element_length(e))
-        .fold(f64::INFINITY, f64::min);
+    let h = mesh.shortest_element();
     let tol = params
         .tolerance
         .max(10.0 * (f64::EPSILON * (mesh.length() / h).powi(2)).powi(2));
@@ -228,12 +226,7 @@ fn refine(
     if err <= SOLVE_ACCEPT {
         return Ok(());
     }
-    let (h, l) = (
-        (0..mesh.element_count())
-            .map(|e| mesh.element_length(e))
-            .fold(f64::INFINITY, f64::min),
-        mesh.length(),
-    );
+    let (h, l) = (mesh.shortest_element(), mesh.length());
     Err(VbiError::Numerical(format!(
         "modal analysis: the mesh is too fine for double precision: K's entries grow as EI/h³ (h = {h:.3e} m over L = {l} m, conditioning ~(L/h)⁴ = {:.1e}), and the shift-invert solves stay {err:.1e} off in energy after {SOLVE_STEPS} refinement steps; use fewer elements (the frequencies converge as h⁴, so a few thousand per span are exact to 1e-12)",
         (l / h).powi(4)
