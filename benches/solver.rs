@@ -5,21 +5,11 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use vbi::BridgeSystem;
 use vbi::Road;
-use vbi::Support;
 use vbi::{modes, ModeParams};
 use vbi::{simulate, RunParams};
-use vbi::{HalfCar, MovingForce, Vehicle};
-use vbi::{Mesh, Section};
+use vbi::{MovingForce, Vehicle};
 
-const SEED: Section = Section {
-    ei: 207e9 * 0.174,
-    mass: 20_000.0,
-    damping: 1750.0,
-};
-
-fn seed_mesh(n: usize) -> Mesh {
-    Mesh::uniform(&[100.0], &[Support::Pinned, Support::Pinned], SEED, n)
-}
+use vbi::samples::{self, seed_mesh};
 
 fn assembly(c: &mut Criterion) {
     let mut g = c.benchmark_group("assembly");
@@ -50,7 +40,7 @@ fn seed_crossing(c: &mut Criterion) {
     let mut g = c.benchmark_group("seed_crossing");
     g.sample_size(20);
     for (name, v) in [
-        ("half_car", Vehicle::HalfCar(HalfCar::seed())),
+        ("half_car", Vehicle::HalfCar(samples::seed_half_car())),
         (
             "moving_force",
             Vehicle::MovingForce(MovingForce {
@@ -75,7 +65,7 @@ fn seed_crossing(c: &mut Criterion) {
 
 /// Coupled half-car runs of 515 steps (dt = 10 ms) on growing meshes: time / 515 = per step.
 fn steps_515(c: &mut Criterion) {
-    let veh = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let veh = Vehicle::HalfCar(samples::seed_half_car()).build(9.81);
     let mut g = c.benchmark_group("half_car_515_steps");
     g.sample_size(10);
     for n in [100, 1_000, 10_000] {
@@ -174,7 +164,7 @@ fn seed_crossing_modal(c: &mut Criterion) {
     use vbi::{simulate_modal, ModalBasis};
     let mesh = seed_mesh(100);
     let basis = ModalBasis::for_mesh(&mesh, 4).unwrap();
-    let veh = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let veh = Vehicle::HalfCar(samples::seed_half_car()).build(9.81);
     let p = RunParams {
         speed: 20.0,
         dt: 1e-3,
@@ -201,10 +191,9 @@ fn seed_crossing_modal(c: &mut Criterion) {
 
 /// The default sweep (81 speeds + refinement, FE, seed case, no figures) on all cores and on one.
 fn default_sweep(c: &mut Criterion) {
-    use vbi::Case;
+    use vbi::Method;
     use vbi::{sweep, SweepParams};
-    use vbi::{Method, Scenario};
-    let sc = Scenario::from_case(&Case::seed(), None).unwrap();
+    let sc = samples::seed_scenario(None).unwrap();
     let mut g = c.benchmark_group("default_sweep");
     g.sample_size(10);
     g.bench_function("all_cores", |b| {

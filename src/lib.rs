@@ -13,6 +13,7 @@ mod progress;
 mod reference;
 mod report;
 mod results;
+pub mod samples;
 mod studies;
 
 // The API: the types a study is built from, and the function families by name.

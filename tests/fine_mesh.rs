@@ -4,28 +4,23 @@
 //! References: PL³/48EI (midspan point load, any beam text) and Frýba's series (1999, §1.3).
 
 use vbi::analytic::{self, HingedBeam};
+use vbi::samples;
 use vbi::statics;
 use vbi::BridgeSystem;
+use vbi::Mesh;
 use vbi::Road;
-use vbi::Support;
 use vbi::{simulate, RunParams};
-use vbi::{Mesh, Section};
 use vbi::{MovingForce, Vehicle};
 
 // the seed bridge (Esmailzadeh & Jalili 2003, §5)
-const L: f64 = 100.0;
-const EI: f64 = 207e9 * 0.174;
-const RHO: f64 = 20_000.0;
-const C: f64 = 1750.0;
+const L: f64 = samples::LENGTH;
+const EI: f64 = samples::EI;
+const RHO: f64 = samples::MASS_PER_LENGTH;
+const C: f64 = samples::DAMPING_PER_LENGTH;
 const P: f64 = 21_300.0;
 
 fn bridge(n: usize) -> (Mesh, BridgeSystem) {
-    let sec = Section {
-        ei: EI,
-        mass: RHO,
-        damping: C,
-    };
-    let mesh = Mesh::uniform(&[L], &[Support::Pinned, Support::Pinned], sec, n);
+    let mesh = samples::seed_mesh(n);
     let sys = BridgeSystem::assemble(&mesh);
     (mesh, sys)
 }

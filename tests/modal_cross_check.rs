@@ -2,20 +2,17 @@
 //! differs) and against the FE solution of the same crossing.
 
 use vbi::analytic::{self, HingedBeam};
+use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::DopriParams;
 use vbi::Road;
 use vbi::Support;
 use vbi::{simulate, RunParams};
 use vbi::{simulate_modal, ModalBasis};
-use vbi::{HalfCar, MovingForce, MovingMass, Vehicle};
 use vbi::{Mesh, Section};
+use vbi::{MovingForce, MovingMass, Vehicle};
 
-const SEC: Section = Section {
-    ei: 207e9 * 0.174,
-    mass: 20_000.0,
-    damping: 1750.0,
-};
+const SEC: Section = samples::SECTION;
 
 fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
     let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
@@ -23,7 +20,7 @@ fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
 }
 
 fn mesh(n: usize) -> Mesh {
-    Mesh::uniform(&[100.0], &[Support::Pinned, Support::Pinned], SEC, n)
+    samples::seed_mesh(n)
 }
 
 #[test]
@@ -70,7 +67,7 @@ fn modal_moving_forces_match_frybas_series_with_the_same_50_modes() {
 
 #[test]
 fn fe_and_modal_agree_for_the_seed_half_car() {
-    let veh = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let veh = Vehicle::HalfCar(samples::seed_half_car()).build(9.81);
     let p = RunParams {
         speed: 20.0,
         dt: 1e-3,

@@ -1,16 +1,16 @@
 //! FE natural frequencies against closed-form Euler–Bernoulli values (Blevins 1979, Table 8-1).
 
 use vbi::closed_form::{self, SingleSpan};
+use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::Support;
 use vbi::{modes, ModeParams};
 use vbi::{Mesh, Section};
 
-// The seed bridge's section (Esmailzadeh & Jalili 2003, §5).
+// The seed bridge's section (Esmailzadeh & Jalili 2003, §5), undamped.
 const SEC: Section = Section {
-    ei: 207e9 * 0.174,
-    mass: 20_000.0,
     damping: 0.0,
+    ..samples::SECTION
 };
 
 fn fe_hz(mesh: &Mesh, count: usize) -> Vec<f64> {

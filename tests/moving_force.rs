@@ -2,29 +2,27 @@
 //! linearity, and energy conservation in free vibration.
 
 use vbi::analytic::{self, HingedBeam};
+use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::Road;
-use vbi::Support;
 use vbi::{simulate, RunParams};
 use vbi::{Mesh, Section};
 use vbi::{MovingForce, Vehicle};
 
 // The seed bridge (Esmailzadeh & Jalili 2003, §5).
-const L: f64 = 100.0;
-const EI: f64 = 207e9 * 0.174;
-const RHO: f64 = 20_000.0;
-const C: f64 = 1750.0;
+const L: f64 = samples::LENGTH;
+const EI: f64 = samples::EI;
+const RHO: f64 = samples::MASS_PER_LENGTH;
+const C: f64 = samples::DAMPING_PER_LENGTH;
 
+/// The seed bridge with damping `damping` (N s/m²).
 fn bridge(n: usize, damping: f64) -> (Mesh, BridgeSystem) {
-    let mesh = Mesh::uniform(
-        &[L],
-        &[Support::Pinned, Support::Pinned],
-        Section {
-            ei: EI,
-            mass: RHO,
-            damping,
-        },
+    let mesh = samples::seed_mesh_with(
         n,
+        Section {
+            damping,
+            ..samples::SECTION
+        },
     );
     let sys = BridgeSystem::assemble(&mesh);
     (mesh, sys)

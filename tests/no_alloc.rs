@@ -4,8 +4,7 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use vbi::Case;
-use vbi::Scenario;
+use vbi::samples;
 
 struct Counting;
 
@@ -33,7 +32,7 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn step_count_does_not_change_the_allocation_count() {
     let count = |kmh: f64| {
-        let sc = Scenario::from_case(&Case::seed(), Some(kmh)).unwrap();
+        let sc = samples::seed_scenario(Some(kmh)).unwrap();
         let sys = sc.bridge.assemble().unwrap();
         let veh = sc.vehicle.build(9.81);
         let before = allocations();

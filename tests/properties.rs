@@ -1,6 +1,7 @@
 //! Property tests (proptest) over random meshes, sections and loads.
 
 use proptest::prelude::*;
+use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::DopriParams;
 use vbi::Road;
@@ -8,8 +9,8 @@ use vbi::SpdFactor;
 use vbi::Support;
 use vbi::{simulate, Direction, RunParams, RunResult};
 use vbi::{simulate_modal, ModalBasis};
-use vbi::{HalfCar, MovingForce, Vehicle};
 use vbi::{Mesh, Section};
+use vbi::{MovingForce, Vehicle};
 
 /// End supports that restrain rigid motion on their own side: pinned, fixed, elastic.
 fn restraining_supports() -> Vec<Support> {
@@ -215,7 +216,7 @@ proptest! {
         let sys = BridgeSystem::assemble(&mesh);
         let (x0, x1) = (mesh.start(), mesh.end());
         let vehicle = if half_car && x1 - x0 > 4.5 {
-            let mut h = HalfCar::seed();
+            let mut h = samples::seed_half_car();
             (h.b1, h.b2) = (1.5, 2.5);
             Vehicle::HalfCar(h)
         } else {
@@ -242,7 +243,7 @@ proptest! {
     fn modal_right_to_left_is_the_mirror_of_left_to_right(speed in 10.0f64..35.0, probe in 0.1f64..0.9) {
         let mesh = Mesh::uniform(&[40.0], &[Support::Pinned, Support::Pinned], Section { ei: 3e9, mass: 6e3, damping: 200.0 }, 8);
         let basis = ModalBasis::for_mesh(&mesh, 6).unwrap();
-        let vehicle = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+        let vehicle = Vehicle::HalfCar(samples::seed_half_car()).build(9.81);
         let p = RunParams { speed, dt: 2e-3, probes: vec![40.0 * probe], ..Default::default() };
         let ltr = simulate_modal(&mesh, &basis, &vehicle, &Road::Smooth, &p, DopriParams::default()).unwrap();
         let rtl = simulate_modal(&mesh, &basis, &vehicle, &Road::Smooth, &RunParams {

@@ -2,6 +2,7 @@
 //! a span, upward and downward deflections and the end shears of slow crossings, against the
 //! closed-form static influence lines of continuous and simply supported beams.
 
+use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::Road;
 use vbi::Support;
@@ -9,8 +10,9 @@ use vbi::{simulate, RunParams, RunResult};
 use vbi::{Mesh, Section};
 use vbi::{MovingForce, Vehicle};
 
-const EI: f64 = 207e9 * 0.174;
-const RHO: f64 = 20_000.0;
+// the seed bridge's section (Esmailzadeh & Jalili 2003, §5)
+const EI: f64 = samples::EI;
+const RHO: f64 = samples::MASS_PER_LENGTH;
 const P: f64 = 100e3;
 
 /// A 100 kN force crossing at 0.1 m/s (the speed parameter v/(2 f₁ L) is about 1e-3, so the

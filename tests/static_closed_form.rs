@@ -1,25 +1,22 @@
 //! Static deflections against beam-table closed forms (Roark's Formulas, 8th ed., Table 8.1).
 //! Hermite cubic elements reproduce nodal values exactly for point and uniform loads.
 
+use vbi::samples;
 use vbi::statics;
 use vbi::BridgeSystem;
 use vbi::Support;
 use vbi::{Mesh, Section};
 
-const EI: f64 = 207e9 * 0.174;
-const L: f64 = 100.0;
+// the seed bridge's section (Esmailzadeh & Jalili 2003, §5), undamped
+const EI: f64 = samples::EI;
+const L: f64 = samples::LENGTH;
+const SEC: Section = Section {
+    damping: 0.0,
+    ..samples::SECTION
+};
 
 fn mesh(a: Support, b: Support, n: usize) -> Mesh {
-    Mesh::uniform(
-        &[L],
-        &[a, b],
-        Section {
-            ei: EI,
-            mass: 20_000.0,
-            damping: 0.0,
-        },
-        n,
-    )
+    Mesh::uniform(&[L], &[a, b], SEC, n)
 }
 
 fn check(mesh: &Mesh, f: &[f64], exact: impl Fn(f64) -> f64) {

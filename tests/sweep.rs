@@ -1,11 +1,11 @@
 //! The seed's critical-speed study (Esmailzadeh & Jalili 2003, §5, Figs. 14–15).
 
-use vbi::Case;
+use vbi::samples;
 use vbi::{evaluate, sweep, SweepParams};
 use vbi::{Method, Scenario};
 
 fn seed() -> Scenario {
-    Scenario::from_case(&Case::seed(), None).unwrap()
+    samples::seed_scenario(None).unwrap()
 }
 
 fn range(from: f64, to: f64) -> SweepParams {

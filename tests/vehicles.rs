@@ -1,22 +1,17 @@
 //! Coupled crossings: the seed case end to end, the crossing time, and the limits that tie the
 //! vehicle models to each other (each limit exercises a different contact path).
 
+use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::Case;
+use vbi::Mesh;
 use vbi::Road;
 use vbi::Scenario;
-use vbi::Support;
 use vbi::{simulate, RunParams, RunResult};
-use vbi::{HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle};
-use vbi::{Mesh, Section};
+use vbi::{MovingForce, MovingMass, SprungMass, Vehicle};
 
 fn bridge() -> (Mesh, BridgeSystem) {
-    let sec = Section {
-        ei: 207e9 * 0.174,
-        mass: 20_000.0,
-        damping: 1750.0,
-    };
-    let mesh = Mesh::uniform(&[100.0], &[Support::Pinned, Support::Pinned], sec, 50);
+    let mesh = samples::seed_mesh(50);
     let sys = BridgeSystem::assemble(&mesh);
     (mesh, sys)
 }
@@ -41,7 +36,7 @@ fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
 fn seed_crossings_last_l_plus_wheelbase_over_v() {
     // seed §5: 6.6, 5.1 and 4.2 s at 56, 72 and 88 km/h = (100 + 1.271 + 1.716)/V
     for (kmh, paper) in [(56.0, 6.6), (72.0, 5.1), (88.0, 4.2)] {
-        let sc = Scenario::from_case(&Case::seed(), Some(kmh)).unwrap();
+        let sc = samples::seed_scenario(Some(kmh)).unwrap();
         let r = sc.run().unwrap();
         let exact = (100.0 + 1.271 + 1.716) / (kmh / 3.6);
         assert!((r.t_exit - exact).abs() < 1e-12);
@@ -53,7 +48,7 @@ fn seed_crossings_last_l_plus_wheelbase_over_v() {
         assert_eq!(r.times.len() - 1, (exact / 1e-3).ceil() as usize);
         assert!(r.contact_loss.is_none());
         // both tyres carry their static loads (seed eq. 10) before the vehicle reaches the bridge
-        let h = HalfCar::seed().static_axle_loads(9.81);
+        let h = samples::seed_half_car().static_axle_loads(9.81);
         assert!(
             (r.contact_force[0][0] - h[0]).abs() < 1e-9
                 && (r.contact_force[1][0] - h[1]).abs() < 1e-9
@@ -150,8 +145,12 @@ fn a_light_moving_mass_acts_as_a_moving_force() {
 
 #[test]
 fn quarter_car_and_half_car_carry_the_same_weight() {
-    let q = cross(&Vehicle::QuarterCar(QuarterCar::seed()), 20.0, 1e-3);
-    let h = cross(&Vehicle::HalfCar(HalfCar::seed()), 20.0, 1e-3);
+    let q = cross(
+        &Vehicle::QuarterCar(samples::seed_quarter_car()),
+        20.0,
+        1e-3,
+    );
+    let h = cross(&Vehicle::HalfCar(samples::seed_half_car()), 20.0, 1e-3);
     let total = |r: &RunResult, i: usize| r.contact_force.iter().map(|c| c[i]).sum::<f64>();
     let w = 2171.95 * 9.81; // ms + mt1 + mt2 + mp1 + mp2 of seed §5
     assert!((total(&q, 0) - w).abs() < 1e-6 && (total(&h, 0) - w).abs() < 1e-6);
@@ -164,7 +163,7 @@ fn quarter_car_and_half_car_carry_the_same_weight() {
 #[test]
 fn the_convective_term_changes_the_tyre_damping_force_only() {
     let (mesh, sys) = bridge();
-    let v = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let v = Vehicle::HalfCar(samples::seed_half_car()).build(9.81);
     let mut p = RunParams {
         speed: 25.0,
         probes: vec![50.0],
@@ -211,7 +210,7 @@ fn probe_shear_is_half_the_load_beside_a_slow_central_load() {
 #[test]
 fn a_very_rough_road_reports_tyre_lift_off() {
     let (mesh, sys) = bridge();
-    let v = Vehicle::HalfCar(HalfCar::seed()).build(9.81);
+    let v = Vehicle::HalfCar(samples::seed_half_car()).build(9.81);
     let road = Road::iso8608('H', 3, 100.0).unwrap();
     let p = RunParams {
         speed: 30.0,
@@ -242,7 +241,8 @@ fn fastest_vehicle_mode_of_a_sprung_mass_is_its_closed_form() {
     let (f, t) = vbi::fastest_mode(&v).unwrap();
     assert!((f - 20.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-12 && (t * f - 1.0).abs() < 1e-15);
     // the seed half-car's fastest mode is the front axle hop, about √((kt1 + k1)/mt1)/2π ≈ 7.7 Hz
-    let (fh, _) = vbi::fastest_mode(&Vehicle::HalfCar(HalfCar::seed()).build(9.81)).unwrap();
+    let (fh, _) =
+        vbi::fastest_mode(&Vehicle::HalfCar(samples::seed_half_car()).build(9.81)).unwrap();
     assert!(fh > 6.0 && fh < 10.0, "{fh}");
 }
 
@@ -258,8 +258,5 @@ fn a_coarse_step_for_the_vehicle_is_warned_about() {
         "{:?}",
         sc.warnings
     );
-    assert!(Scenario::from_case(&Case::seed(), None)
-        .unwrap()
-        .warnings
-        .is_empty());
+    assert!(samples::seed_scenario(None).unwrap().warnings.is_empty());
 }

@@ -1,12 +1,13 @@
 //! The case file (TOML): serde structs with unknown keys denied, defaults, `validate()`, and the
-//! embedded seed case. Turning a case into a model lives in `model.rs`.
+//! embedded seed case. The checks are in `case_check.rs`; the `[vehicle]` table is parsed by
+//! `vehicle_spec.rs`.
 
 use crate::error::{Result, VbiError};
-pub use crate::input::diagnostics::{key_line, parse_toml, plain_types, with_suggestion};
-use crate::model::support::Support;
-use serde::de::{self, Deserializer, MapAccess, Visitor};
+pub use crate::input::diagnostics::{key_line, parse_toml};
+pub use crate::input::read::read_input;
+pub use crate::input::support_spec::SupportSpec;
+use serde::de;
 use serde::Deserialize;
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// The embedded default: the seed paper's §5 bridge.
@@ -14,9 +15,6 @@ pub const SEED_CASE: &str = include_str!("seed_case.toml");
 
 /// The largest mesh a case may ask for (a 2 million element crossing needs a few GB).
 pub const MAX_ELEMENTS: usize = 2_000_000;
-
-/// The largest case, mesh or road file vbi reads (case files are a few kB).
-pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
 /// Usable flexural rigidity E·I, N m²: outside it the stiffness entries EI/h³ under- or
 /// overflow beside the mass entries, and the solves fail later as numerical errors.
@@ -149,66 +147,6 @@ pub struct RayleighSpec {
     pub modes: Option<[usize; 2]>,
 }
 
-/// A support as written in a case or mesh file.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SupportSpec(pub Support);
-
-impl<'de> Deserialize<'de> for SupportSpec {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = SupportSpec;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                write!(
-                    f,
-                    "\"pinned\", \"fixed\", \"free\" or {{ vertical = N/m, rotational = N m/rad }}"
-                )
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<SupportSpec, E> {
-                Support::from_word(v).map(SupportSpec).ok_or_else(|| {
-                    E::custom(format!(
-                        "unknown support \"{v}\": expected \"pinned\", \"fixed\", \"free\" or {{ vertical = N/m, rotational = N m/rad }}"
-                    ))
-                })
-            }
-            fn visit_map<A: MapAccess<'de>>(
-                self,
-                mut m: A,
-            ) -> std::result::Result<SupportSpec, A::Error> {
-                let (mut vertical, mut rotational) = (None, None);
-                while let Some(k) = m.next_key::<String>()? {
-                    match k.as_str() {
-                        "vertical" => vertical = Some(m.next_value::<f64>()?),
-                        "rotational" => rotational = Some(m.next_value::<f64>()?),
-                        other => {
-                            return Err(de::Error::custom(format!(
-                                "unknown key `{other}` in an elastic support: expected `vertical` (N/m) and `rotational` (N m/rad)"
-                            )))
-                        }
-                    }
-                }
-                let vertical = vertical.unwrap_or(0.0);
-                let rotational = rotational.unwrap_or(0.0);
-                for (key, v, unit) in [
-                    ("vertical", vertical, "N/m"),
-                    ("rotational", rotational, "N m/rad"),
-                ] {
-                    if !(v.is_finite() && v >= 0.0) {
-                        return Err(de::Error::custom(format!(
-                            "elastic support `{key}` = {v}: expected a finite stiffness >= 0 {unit}"
-                        )));
-                    }
-                }
-                Ok(SupportSpec(Support::Elastic {
-                    vertical,
-                    rotational,
-                }))
-            }
-        }
-        d.deserialize_any(V)
-    }
-}
-
 impl Case {
     /// The embedded seed case.
     pub fn seed() -> Case {
@@ -266,7 +204,7 @@ impl Case {
         case.text = text.to_string();
         case.validate(text)?;
         if let Some(t) = &case.vehicle {
-            case.vehicle_model = Some(crate::model::vehicle::Vehicle::from_table(t, &name, text)?);
+            case.vehicle_model = Some(crate::input::vehicle_spec::from_table(t, &name, text)?);
         }
         case.validate_run(text)?;
         Ok(case)
@@ -282,329 +220,12 @@ impl Case {
             message: message.into(),
         }
     }
-
-    /// Check every value for physical sense; errors name the file, line, key, value and unit.
-    pub fn validate(&self, text: &str) -> Result<()> {
-        let file = self.source.name();
-        let err = |key: &str, msg: String| VbiError::Input {
-            file: file.clone(),
-            line: key_line(text, key),
-            key: key.to_string(),
-            message: msg,
-        };
-        let b = &self.bridge;
-        if b.mesh.is_some() {
-            for (key, given) in [
-                ("bridge.spans", b.spans.is_some()),
-                ("bridge.supports", b.supports.is_some()),
-                ("bridge.E", b.e.is_some()),
-                ("bridge.I", b.i.is_some()),
-                ("bridge.mass_per_length", b.mass_per_length.is_some()),
-                ("bridge.damping_per_length", b.damping_per_length.is_some()),
-                ("bridge.elements_per_span", b.elements_per_span.is_some()),
-            ] {
-                if given {
-                    return Err(err(
-                        key,
-                        "given together with `bridge.mesh`: the mesh file holds the geometry and sections; remove one".into(),
-                    ));
-                }
-            }
-        } else {
-            let need = |key: &str, v: Option<f64>, unit: &str| -> Result<f64> {
-                let v = v.ok_or_else(|| {
-                    err(
-                        key,
-                        format!(
-                            "missing: expected a positive number in {unit} (or give `bridge.mesh`)"
-                        ),
-                    )
-                })?;
-                positive(v).ok_or_else(|| {
-                    err(
-                        key,
-                        format!("= {v}: expected a positive finite number in {unit}"),
-                    )
-                })
-            };
-            let e = need("bridge.E", b.e, "Pa")?;
-            let i = need("bridge.I", b.i, "m^4")?;
-            let m = need("bridge.mass_per_length", b.mass_per_length, "kg/m")?;
-            if let Some(msg) = ei_out_of_range(e * i) {
-                // name the factor farther (in decades) from a typical steel or concrete deck
-                let key = if (e / 2e11).log10().abs() >= (i / 0.1).log10().abs() {
-                    "bridge.E"
-                } else {
-                    "bridge.I"
-                };
-                return Err(err(key, format!("E = {e:e} Pa, I = {i:e} m^4: {msg}")));
-            }
-            if let Some(msg) = mass_out_of_range(m) {
-                return Err(err("bridge.mass_per_length", msg));
-            }
-            if let Some(c) = b.damping_per_length {
-                if !(c.is_finite() && c >= 0.0) {
-                    return Err(err(
-                        "bridge.damping_per_length",
-                        format!("= {c}: expected a finite number >= 0 in N s/m^2"),
-                    ));
-                }
-            }
-            let spans = b.spans.as_ref().ok_or_else(|| {
-                err(
-                    "bridge.spans",
-                    "missing: expected a list of span lengths in m, e.g. [100.0]".into(),
-                )
-            })?;
-            if spans.is_empty() {
-                return Err(err(
-                    "bridge.spans",
-                    "is empty: expected at least one span length in m".into(),
-                ));
-            }
-            for (k, &l) in spans.iter().enumerate() {
-                if positive(l).is_none() {
-                    return Err(err(
-                        "bridge.spans",
-                        format!("span {} = {l}: expected a positive length in m", k + 1),
-                    ));
-                }
-            }
-            let supports = b.supports.as_ref().ok_or_else(|| {
-                err(
-                    "bridge.supports",
-                    format!("missing: expected {} supports (spans + 1)", spans.len() + 1),
-                )
-            })?;
-            if supports.len() != spans.len() + 1 {
-                return Err(err(
-                    "bridge.supports",
-                    format!(
-                        "has {} entries for {} span(s): expected spans + 1 = {}",
-                        supports.len(),
-                        spans.len(),
-                        spans.len() + 1
-                    ),
-                ));
-            }
-            match b.elements_per_span {
-                None => {
-                    return Err(err(
-                        "bridge.elements_per_span",
-                        "missing: expected a whole number >= 1".into(),
-                    ))
-                }
-                Some(n) if !(1..=1_000_000).contains(&n) => {
-                    return Err(err(
-                        "bridge.elements_per_span",
-                        format!("= {n}: expected a whole number from 1 to 1000000"),
-                    ))
-                }
-                Some(n) if n as u128 * spans.len() as u128 > MAX_ELEMENTS as u128 => {
-                    return Err(err(
-                        "bridge.elements_per_span",
-                        format!(
-                            "= {n} on {} spans: more than {MAX_ELEMENTS} elements in all",
-                            spans.len()
-                        ),
-                    ))
-                }
-                _ => {}
-            }
-        }
-        if let Some(r) = &b.rayleigh {
-            let err = |key: &str, msg: String| VbiError::Input {
-                file: file.clone(),
-                line: key_line(text, key),
-                key: key.to_string(),
-                message: msg,
-            };
-            let coeffs = r.alpha.is_some() || r.beta.is_some();
-            if coeffs && (r.ratio.is_some() || r.modes.is_some()) {
-                return Err(err(
-                    "bridge.rayleigh",
-                    "give either `alpha`/`beta` or `ratio` (with `modes`), not both".into(),
-                ));
-            }
-            if !coeffs && r.ratio.is_none() {
-                return Err(err(
-                    "bridge.rayleigh",
-                    "expected `alpha` (1/s) and/or `beta` (s), or `ratio` with `modes = [i, j]`"
-                        .into(),
-                ));
-            }
-            for (key, v, unit) in [
-                ("bridge.rayleigh.alpha", r.alpha, "1/s"),
-                ("bridge.rayleigh.beta", r.beta, "s"),
-                ("bridge.rayleigh.ratio", r.ratio, "(fraction of critical)"),
-            ] {
-                if let Some(v) = v {
-                    if !(v.is_finite() && v >= 0.0) {
-                        return Err(err(
-                            key,
-                            format!("= {v}: expected a finite number >= 0 {unit}"),
-                        ));
-                    }
-                }
-            }
-            if let Some([i, j]) = r.modes {
-                if i == 0 || j == 0 || i == j {
-                    return Err(err(
-                        "bridge.rayleigh.modes",
-                        format!("= [{i}, {j}]: expected two different mode numbers >= 1"),
-                    ));
-                }
-            }
-        }
-        Ok(())
-    }
-}
-
-impl Case {
-    /// Checks of `[road]` and `[run]` that need no model.
-    fn validate_run(&self, text: &str) -> Result<()> {
-        let file = self.source.name();
-        let err = |section: &str, key: &str, msg: String| VbiError::Input {
-            file: file.clone(),
-            line: key_line(text, &format!("{section}.{key}")),
-            key: format!("{section}.{key}"),
-            message: msg,
-        };
-        if let Some(r) = &self.road {
-            match r.profile.as_str() {
-                "smooth" => {}
-                "iso8608" => {
-                    let c = r.class.as_deref().unwrap_or("");
-                    if c.len() != 1
-                        || crate::model::road::iso8608_gd0(c.chars().next().unwrap_or(' '))
-                            .is_none()
-                    {
-                        return Err(err(
-                            "road",
-                            "class",
-                            format!("= \"{c}\": expected an ISO 8608 class \"A\" to \"H\""),
-                        ));
-                    }
-                }
-                "file" => {
-                    if r.path.is_none() {
-                        return Err(err("road", "path", "missing: profile = \"file\" needs path = \"road.csv\" (columns x_m,r_m)".into()));
-                    }
-                }
-                other => {
-                    return Err(err(
-                        "road",
-                        "profile",
-                        format!("= \"{other}\": expected \"smooth\", \"iso8608\" or \"file\""),
-                    ))
-                }
-            }
-        }
-        let run = self.run.clone().unwrap_or_default();
-        let pos = |key: &str, v: Option<f64>, unit: &str| -> Result<()> {
-            match v {
-                Some(x) if !(x.is_finite() && x > 0.0) => Err(err(
-                    "run",
-                    key,
-                    format!("= {x}: expected a finite number > 0 in {unit}"),
-                )),
-                _ => Ok(()),
-            }
-        };
-        pos("speed_kmh", run.speed_kmh, "km/h")?;
-        pos("dt", run.dt, "s")?;
-        pos("beta", run.beta, "(Newmark beta)")?;
-        pos("gamma", run.gamma, "(Newmark gamma)")?;
-        for (key, v, unit) in [
-            ("after_exit", run.after_exit, "s"),
-            ("gravity", run.gravity, "m/s^2"),
-        ] {
-            if let Some(x) = v {
-                if !(x.is_finite() && x >= 0.0) {
-                    return Err(err(
-                        "run",
-                        key,
-                        format!("= {x}: expected a finite number >= 0 in {unit}"),
-                    ));
-                }
-            }
-        }
-        if let Some(a) = run.acceleration {
-            if !a.is_finite() {
-                return Err(err(
-                    "run",
-                    "acceleration",
-                    format!("= {a}: expected a finite number in m/s^2"),
-                ));
-            }
-        }
-        if let Some(p) = &run.probes {
-            if let Some(x) = p.iter().find(|x| !x.is_finite()) {
-                return Err(err(
-                    "run",
-                    "probes",
-                    format!("contains {x}: expected positions in m"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Why a flexural rigidity E·I (N m²) is unusable, if it is.
-pub fn ei_out_of_range(ei: f64) -> Option<String> {
-    let (lo, hi) = EI_RANGE;
-    (!(lo..=hi).contains(&ei)).then(|| {
-        format!("flexural rigidity E·I = {ei:e} N m^2 is outside the usable range {lo:e} to {hi:e} N m^2")
-    })
-}
-
-/// Why a mass per length (kg/m) is unusable, if it is.
-pub fn mass_out_of_range(m: f64) -> Option<String> {
-    let (lo, hi) = MASS_RANGE;
-    (!(lo..=hi).contains(&m))
-        .then(|| format!("= {m:e}: outside the usable range {lo:e} to {hi:e} kg/m"))
-}
-
-/// Read an input file of at most [`MAX_INPUT_BYTES`] (read through `take`, so a device such as
-/// /dev/zero or an endless pipe is refused, not read without end); `what` names it in messages.
-pub fn read_input(path: &Path, what: &str) -> Result<String> {
-    use std::io::Read;
-    let name = path.display().to_string();
-    let too_big = || {
-        VbiError::input(
-            &name,
-            "",
-            format!(
-                "{what} larger than {} MiB: refusing to read it (is it the right file?)",
-                MAX_INPUT_BYTES >> 20
-            ),
-        )
-    };
-    let f = std::fs::File::open(path).map_err(|e| VbiError::io(path, e))?;
-    if f.metadata()
-        .is_ok_and(|m| m.is_file() && m.len() > MAX_INPUT_BYTES)
-    {
-        return Err(too_big());
-    }
-    let mut bytes = Vec::new();
-    f.take(MAX_INPUT_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| VbiError::io(path, e))?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(too_big());
-    }
-    String::from_utf8(bytes)
-        .map_err(|e| VbiError::input(&name, "", format!("{what} is not UTF-8 text: {e}")))
-}
-
-fn positive(v: f64) -> Option<f64> {
-    (v.is_finite() && v > 0.0).then_some(v)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::support::Support;
 
     fn parse(text: &str) -> Result<Case> {
         Case::parse(text, CaseSource::File("case.toml".into()))

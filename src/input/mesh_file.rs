@@ -2,7 +2,11 @@
 //! supports at nodes. The format is documented in `meshes/README.md`.
 
 use crate::error::{Result, VbiError};
-use crate::input::case::{key_line, parse_toml, SupportSpec};
+use crate::input::case::MAX_ELEMENTS;
+use crate::input::case_check::{ei_out_of_range, mass_out_of_range};
+use crate::input::diagnostics::{key_line, parse_toml};
+use crate::input::read::read_input;
+use crate::input::support_spec::SupportSpec;
 use crate::model::mesh::{Mesh, Section};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -51,7 +55,7 @@ struct SupportAt {
 
 /// Read a mesh file.
 pub fn load(path: &Path) -> Result<Mesh> {
-    let text = crate::input::case::read_input(path, "mesh file")?;
+    let text = read_input(path, "mesh file")?;
     parse(&text, &path.display().to_string())
 }
 
@@ -64,13 +68,29 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
         key: key.to_string(),
         message: msg,
     };
-    if f.nodes.len() < 2 {
+    check_nodes(&f.nodes, &err)?;
+    let named = named_sections(&f.sections, &err)?;
+    let sections = assign_sections(&f.nodes, &f.segments, &named, &err)?;
+    let supports = supports_at_nodes(&f.nodes, &f.supports, &err)?;
+    Ok(Mesh {
+        nodes: f.nodes,
+        sections,
+        supports,
+    })
+}
+
+/// An input error about `key`, located in the mesh file.
+type At<'a> = &'a dyn Fn(&str, String) -> VbiError;
+
+/// At least two nodes, finite and strictly increasing, and not too many elements.
+fn check_nodes(nodes: &[f64], err: At) -> Result<()> {
+    if nodes.len() < 2 {
         return Err(err(
             "nodes",
             "expected at least two node positions in m".into(),
         ));
     }
-    for (k, w) in f.nodes.windows(2).enumerate() {
+    for (k, w) in nodes.windows(2).enumerate() {
         if !(w[0].is_finite() && w[1].is_finite() && w[1] > w[0]) {
             return Err(err(
                 &format!("nodes[{}]", k + 1),
@@ -83,18 +103,26 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
             ));
         }
     }
-    if f.nodes.len() - 1 > crate::input::case::MAX_ELEMENTS {
+    if nodes.len() - 1 > MAX_ELEMENTS {
         return Err(err(
             "nodes",
             format!(
                 "{} elements: more than {} in all",
-                f.nodes.len() - 1,
-                crate::input::case::MAX_ELEMENTS
+                nodes.len() - 1,
+                MAX_ELEMENTS
             ),
         ));
     }
+    Ok(())
+}
+
+/// The `[sections]` table, each checked for physical sense.
+fn named_sections(
+    defined: &BTreeMap<String, SectionSpec>,
+    err: At,
+) -> Result<BTreeMap<String, Section>> {
     let mut sections = BTreeMap::new();
-    for (name, s) in &f.sections {
+    for (name, s) in defined {
         let key = format!("sections.{name}");
         for (k, v, unit) in [
             ("E", s.e, "Pa"),
@@ -108,7 +136,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
                 ));
             }
         }
-        if let Some(msg) = crate::input::case::ei_out_of_range(s.e * s.i) {
+        if let Some(msg) = ei_out_of_range(s.e * s.i) {
             let k = if (s.e / 2e11).log10().abs() >= (s.i / 0.1).log10().abs() {
                 "E"
             } else {
@@ -119,7 +147,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
                 format!("E = {:e} Pa, I = {:e} m^4: {msg}", s.e, s.i),
             ));
         }
-        if let Some(msg) = crate::input::case::mass_out_of_range(s.mass_per_length) {
+        if let Some(msg) = mass_out_of_range(s.mass_per_length) {
             return Err(err(&format!("{key}.mass_per_length"), msg));
         }
         if !(s.damping_per_length.is_finite() && s.damping_per_length >= 0.0) {
@@ -140,9 +168,19 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
             },
         );
     }
-    let n_el = f.nodes.len() - 1;
+    Ok(sections)
+}
+
+/// Each element's section: that of the one segment covering its midpoint.
+fn assign_sections(
+    nodes: &[f64],
+    segments: &[Segment],
+    sections: &BTreeMap<String, Section>,
+    err: At,
+) -> Result<Vec<Section>> {
+    let n_el = nodes.len() - 1;
     let mut assigned: Vec<Option<Section>> = vec![None; n_el];
-    for (k, seg) in f.segments.iter().enumerate() {
+    for (k, seg) in segments.iter().enumerate() {
         let sec = *sections.get(&seg.section).ok_or_else(|| {
             err(
                 "segments",
@@ -154,7 +192,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
             )
         })?;
         for (e, slot) in assigned.iter_mut().enumerate() {
-            let mid = 0.5 * (f.nodes[e] + f.nodes[e + 1]);
+            let mid = 0.5 * (nodes[e] + nodes[e + 1]);
             if mid >= seg.from && mid <= seg.to {
                 if slot.is_some() {
                     return Err(err(
@@ -168,7 +206,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
             }
         }
     }
-    let sections: Vec<Section> = assigned
+    assigned
         .iter()
         .enumerate()
         .map(|(e, s)| {
@@ -177,18 +215,25 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
                     "segments",
                     format!(
                         "element {e} ({} m to {} m) is covered by no segment",
-                        f.nodes[e],
-                        f.nodes[e + 1]
+                        nodes[e],
+                        nodes[e + 1]
                     ),
                 )
             })
         })
-        .collect::<Result<_>>()?;
-    let length = f.nodes[n_el] - f.nodes[0];
+        .collect()
+}
+
+/// The supports, each at a node, at most one per node, sorted by node.
+fn supports_at_nodes(
+    nodes: &[f64],
+    at: &[SupportAt],
+    err: At,
+) -> Result<Vec<(usize, crate::model::support::Support)>> {
+    let length = nodes[nodes.len() - 1] - nodes[0];
     let mut supports = Vec::new();
-    for s in &f.supports {
-        let node = f
-            .nodes
+    for s in at {
+        let node = nodes
             .iter()
             .position(|&x| (x - s.x).abs() <= 1e-9 * length)
             .ok_or_else(|| {
@@ -209,11 +254,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mesh> {
     if supports.is_empty() {
         return Err(err("supports", "expected at least one support".into()));
     }
-    Ok(Mesh {
-        nodes: f.nodes,
-        sections,
-        supports,
-    })
+    Ok(supports)
 }
 
 #[cfg(test)]

@@ -1,5 +1,13 @@
-//! Case files and mesh files into model values, with errors located at file:line.
+//! Case, mesh, road and train files into model values, with every error located (file:line,
+//! key) here: the model layer below returns plain values and unlocated typed errors.
 
 pub mod case;
+pub mod case_check;
 pub mod diagnostics;
+pub mod history_file;
 pub mod mesh_file;
+pub mod read;
+pub mod road_table;
+pub mod support_spec;
+pub mod train_table;
+pub mod vehicle_spec;

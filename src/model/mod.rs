@@ -7,3 +7,4 @@ pub mod run_params;
 pub mod scenario;
 pub mod support;
 pub mod vehicle;
+pub mod weighting;

@@ -254,7 +254,7 @@ impl Scenario {
                     crate::model::road::Road::iso8608(class, r.seed.unwrap_or(1), deck)
                         .ok_or_else(|| case.error("road.class", "expected \"A\" to \"H\""))?
                 }
-                "file" => crate::model::road::Road::from_csv(
+                "file" => crate::input::road_table::load(
                     &case.source.resolve(r.path.as_deref().unwrap_or("")),
                     deck,
                 )?,

@@ -3,11 +3,13 @@
 //! model for dynamic checks of railway bridges above 200 km/h).
 
 use super::moving_force::{axle_train, check_axles};
-use super::{Axle, Contact, VehicleModel, VehicleSystem};
-use crate::error::{Result, VbiError};
+use super::{Axle, Contact, ParamError, VehicleModel, VehicleSystem};
+use serde::{Deserialize, Serialize};
 
-/// The axles of a train: names for output, forces and positions.
-#[derive(Debug, Clone, PartialEq)]
+/// The axles of a train: names for output, forces and positions (a train is read from a table
+/// or named by a preset, not given key by key).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AxleTrain {
     /// "hslm-a3", or the table's file name
     pub name: String,
@@ -66,100 +68,19 @@ impl AxleTrain {
         let k: usize = name.strip_prefix("hslm-a")?.parse().ok()?;
         Self::hslm_a(k)
     }
-
-    /// A table of `x_m,load_n` rows (header first; positions behind the first axle, sorted;
-    /// loads downward, > 0). Errors name the file, the line and the column.
-    pub fn from_csv(path: &std::path::Path, text: &str) -> Result<AxleTrain> {
-        let file = path.display().to_string();
-        let err = |line: usize, key: &str, m: String| VbiError::Input {
-            file: file.clone(),
-            line: Some(line),
-            key: key.to_string(),
-            message: m,
-        };
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        match lines.next() {
-            Some((_, h)) if h.split(',').map(str::trim).eq(["x_m", "load_n"]) => {}
-            Some((i, h)) => {
-                return Err(err(
-                    i + 1,
-                    "header",
-                    format!("= \"{h}\": expected the columns x_m,load_n"),
-                ))
-            }
-            None => {
-                return Err(err(
-                    1,
-                    "header",
-                    "the file is empty: expected x_m,load_n and one row per axle".into(),
-                ))
-            }
-        }
-        let (mut loads, mut offsets) = (Vec::new(), Vec::new());
-        for (i, l) in lines {
-            let cells: Vec<&str> = l.split(',').map(str::trim).collect();
-            if cells.len() != 2 {
-                return Err(err(
-                    i + 1,
-                    "row",
-                    format!("= \"{l}\": expected two numbers, x_m and load_n"),
-                ));
-            }
-            let num = |k: usize, key: &str, unit: &str| {
-                cells[k]
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| {
-                        err(
-                            i + 1,
-                            key,
-                            format!("= \"{}\": expected a finite number in {unit}", cells[k]),
-                        )
-                    })
-            };
-            let (x, p) = (num(0, "x_m", "m")?, num(1, "load_n", "N")?);
-            if p <= 0.0 {
-                return Err(err(
-                    i + 1,
-                    "load_n",
-                    format!("= {p}: expected a downward axle force > 0 N"),
-                ));
-            }
-            if let Some(&last) = offsets.last() {
-                if x < last {
-                    return Err(err(i + 1, "x_m", format!("= {x} after {last}: rows must be sorted by position behind the first axle (m)")));
-                }
-            } else if x != 0.0 {
-                return Err(err(
-                    i + 1,
-                    "x_m",
-                    format!("= {x}: the first axle is the reference, its position must be 0 m"),
-                ));
-            }
-            offsets.push(x);
-            loads.push(p);
-        }
-        if loads.is_empty() {
-            return Err(err(1, "row", "no axles: expected one row per axle".into()));
-        }
-        Ok(AxleTrain {
-            name: path
-                .file_name()
-                .map(|f| f.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            loads,
-            offsets,
-        })
-    }
 }
 
 impl VehicleModel for AxleTrain {
-    fn validate(&self, file: &str) -> Result<()> {
-        check_axles(file, &self.loads, "loads", "N", &self.offsets)
+    fn validate(&self) -> Result<(), ParamError> {
+        check_axles(&self.loads, "loads", "N", &self.offsets)
+    }
+
+    fn presets() -> Vec<String> {
+        preset_names()
+    }
+
+    fn preset(name: &str) -> Option<AxleTrain> {
+        AxleTrain::preset(name)
     }
 
     fn build(&self, g: f64) -> VehicleSystem {
@@ -203,30 +124,5 @@ mod tests {
         assert_eq!(a1.loads.len(), 50);
         assert!((a1.offsets[49] - 397.525).abs() < 1e-9);
         assert!(AxleTrain::preset("hslm-a11").is_none() && AxleTrain::preset("hslm-b1").is_none());
-    }
-
-    #[test]
-    fn a_train_table_is_read_and_bad_rows_are_named() {
-        let p = std::path::Path::new("train.csv");
-        let t = AxleTrain::from_csv(p, "x_m,load_n\n0,1e5\n2.5,1.2e5\n").unwrap();
-        assert_eq!(
-            (t.loads.clone(), t.offsets.clone()),
-            (vec![1e5, 1.2e5], vec![0.0, 2.5])
-        );
-        let e = AxleTrain::from_csv(p, "x_m,load_n\n0,1e5\n3,1e5\n2,1e5\n")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("train.csv:4") && e.contains("sorted"), "{e}");
-        let e = AxleTrain::from_csv(p, "x_m,load_n\n0,-1e5\n")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("train.csv:2") && e.contains("load_n") && e.contains("> 0 N"),
-            "{e}"
-        );
-        let e = AxleTrain::from_csv(p, "x,p\n0,1\n")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("x_m,load_n"), "{e}");
     }
 }

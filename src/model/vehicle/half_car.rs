@@ -2,17 +2,17 @@
 //! and pitch θ, driver y_p1 and passenger y_p2 seats, front and rear axles y_t1, y_t2.
 //! A zero seat mass removes that seat's DOF (the common 4-DOF half-car).
 
-use super::ComfortPoint;
-use super::{check, Axle, Contact, Springs, VehicleModel, VehicleSystem};
-use crate::error::{Result, VbiError};
-use crate::results::weighting::Weighting;
+use super::{check, Axle, ComfortPoint, Contact, ParamError, Springs, VehicleModel, VehicleSystem};
+use crate::model::weighting::Weighting;
 use nalgebra::DMatrix;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-/// Parameters in the seed's symbols (SI units).
-#[derive(Debug, Clone, PartialEq)]
+/// Parameters in the seed's symbols (SI units); the `[vehicle]` keys are these names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HalfCar {
     pub ms: f64,
+    #[serde(rename = "J")]
     pub j: f64,
     pub mt1: f64,
     pub mt2: f64,
@@ -80,69 +80,8 @@ impl HalfCar {
     }
 }
 
-/// `[vehicle]` keys for the half-car; all optional so a preset can fill the rest.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct HalfCarSpec {
-    ms: Option<f64>,
-    #[serde(rename = "J")]
-    j: Option<f64>,
-    mt1: Option<f64>,
-    mt2: Option<f64>,
-    mp1: Option<f64>,
-    mp2: Option<f64>,
-    b1: Option<f64>,
-    b2: Option<f64>,
-    d1: Option<f64>,
-    d2: Option<f64>,
-    k1: Option<f64>,
-    k2: Option<f64>,
-    kt1: Option<f64>,
-    kt2: Option<f64>,
-    kp1: Option<f64>,
-    kp2: Option<f64>,
-    c1: Option<f64>,
-    c2: Option<f64>,
-    ct1: Option<f64>,
-    ct2: Option<f64>,
-    cp1: Option<f64>,
-    cp2: Option<f64>,
-}
-
-impl HalfCarSpec {
-    /// Fill from the seed preset where asked; otherwise every key is required. Err names the key.
-    pub fn resolve(&self, preset: bool) -> std::result::Result<HalfCar, &'static str> {
-        let s = HalfCar::seed();
-        let pick = |v: Option<f64>, d: f64, key: &'static str| v.or(preset.then_some(d)).ok_or(key);
-        Ok(HalfCar {
-            ms: pick(self.ms, s.ms, "ms")?,
-            j: pick(self.j, s.j, "J")?,
-            mt1: pick(self.mt1, s.mt1, "mt1")?,
-            mt2: pick(self.mt2, s.mt2, "mt2")?,
-            mp1: pick(self.mp1, s.mp1, "mp1")?,
-            mp2: pick(self.mp2, s.mp2, "mp2")?,
-            b1: pick(self.b1, s.b1, "b1")?,
-            b2: pick(self.b2, s.b2, "b2")?,
-            d1: pick(self.d1, s.d1, "d1")?,
-            d2: pick(self.d2, s.d2, "d2")?,
-            k1: pick(self.k1, s.k1, "k1")?,
-            k2: pick(self.k2, s.k2, "k2")?,
-            kt1: pick(self.kt1, s.kt1, "kt1")?,
-            kt2: pick(self.kt2, s.kt2, "kt2")?,
-            kp1: pick(self.kp1, s.kp1, "kp1")?,
-            kp2: pick(self.kp2, s.kp2, "kp2")?,
-            c1: pick(self.c1, s.c1, "c1")?,
-            c2: pick(self.c2, s.c2, "c2")?,
-            ct1: pick(self.ct1, s.ct1, "ct1")?,
-            ct2: pick(self.ct2, s.ct2, "ct2")?,
-            cp1: pick(self.cp1, s.cp1, "cp1")?,
-            cp2: pick(self.cp2, s.cp2, "cp2")?,
-        })
-    }
-}
-
 impl VehicleModel for HalfCar {
-    fn validate(&self, file: &str) -> Result<()> {
+    fn validate(&self) -> Result<(), ParamError> {
         for (k, v, unit) in [
             ("ms", self.ms, "kg"),
             ("J", self.j, "kg m^2"),
@@ -153,7 +92,7 @@ impl VehicleModel for HalfCar {
             ("k1", self.k1, "N/m"),
             ("k2", self.k2, "N/m"),
         ] {
-            check(file, k, v, false, unit)?;
+            check(k, v, false, unit)?;
         }
         for (k, v, unit) in [
             ("mp1", self.mp1, "kg"),
@@ -171,25 +110,31 @@ impl VehicleModel for HalfCar {
             ("kp1", self.kp1, "N/m"),
             ("kp2", self.kp2, "N/m"),
         ] {
-            check(file, k, v, true, unit)?;
+            check(k, v, true, unit)?;
         }
         if self.b1 + self.b2 <= 0.0 {
-            return Err(VbiError::input(
-                file,
-                "vehicle.b1",
+            return Err(ParamError::new(
+                "b1",
                 "b1 + b2 must be > 0 m (the wheelbase)",
             ));
         }
         for (m, k, key) in [(self.mp1, self.kp1, "kp1"), (self.mp2, self.kp2, "kp2")] {
             if m > 0.0 && k <= 0.0 {
-                return Err(VbiError::input(
-                    file,
-                    &format!("vehicle.{key}"),
+                return Err(ParamError::new(
+                    key,
                     format!("= {k}: a seat with mass needs a seat stiffness > 0 N/m"),
                 ));
             }
         }
         Ok(())
+    }
+
+    fn presets() -> Vec<String> {
+        vec!["seed-half-car".into()]
+    }
+
+    fn preset(name: &str) -> Option<HalfCar> {
+        (name == "seed-half-car").then(HalfCar::seed)
     }
 
     fn build(&self, g: f64) -> VehicleSystem {

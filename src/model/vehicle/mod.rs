@@ -10,15 +10,16 @@ mod moving_mass;
 mod quarter_car;
 mod sprung_mass;
 
-pub use axle_train::AxleTrain;
+pub use axle_train::{preset_names, AxleTrain, HSLM_A};
 pub use half_car::HalfCar;
 pub use moving_force::MovingForce;
 pub use moving_mass::MovingMass;
 pub use quarter_car::QuarterCar;
 pub use sprung_mass::SprungMass;
 
-use crate::error::{Result, VbiError};
+use crate::model::weighting::Weighting;
 use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
 
 /// How an axle meets the road.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,15 +71,11 @@ pub struct ComfortPoint {
     /// "driver", "passenger", "body", "body_pitch"
     pub name: String,
     pub dof: usize,
-    pub weighting: crate::results::weighting::Weighting,
+    pub weighting: Weighting,
 }
 
 impl ComfortPoint {
-    pub fn new(
-        name: &str,
-        dof: usize,
-        weighting: crate::results::weighting::Weighting,
-    ) -> ComfortPoint {
+    pub fn new(name: &str, dof: usize, weighting: Weighting) -> ComfortPoint {
         ComfortPoint {
             name: name.to_string(),
             dof,
@@ -129,299 +126,135 @@ impl Springs {
     }
 }
 
-/// A model's parameters: `validate()` then `build()`.
-pub trait VehicleModel {
-    fn validate(&self, file: &str) -> Result<()>;
-    fn build(&self, gravity: f64) -> VehicleSystem;
-}
-
-/// The five models, chosen by `model = "..."` in `[vehicle]`.
+/// A parameter out of its physical range: the key as written in `[vehicle]` (e.g. "M1"), and
+/// a message naming the value and the unit expected. The input layer adds file and line.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Vehicle {
-    MovingForce(MovingForce),
-    MovingMass(MovingMass),
-    SprungMass(SprungMass),
-    QuarterCar(QuarterCar),
-    HalfCar(HalfCar),
-    AxleTrain(AxleTrain),
+pub struct ParamError {
+    pub key: String,
+    pub message: String,
 }
 
-impl Vehicle {
-    pub const NAMES: [&'static str; 6] = [
-        "moving-force",
-        "moving-mass",
-        "sprung-mass",
-        "quarter-car",
-        "half-car",
-        "axle-train",
-    ];
-
-    fn model(&self) -> &dyn VehicleModel {
-        match self {
-            Vehicle::MovingForce(v) => v,
-            Vehicle::MovingMass(v) => v,
-            Vehicle::SprungMass(v) => v,
-            Vehicle::QuarterCar(v) => v,
-            Vehicle::HalfCar(v) => v,
-            Vehicle::AxleTrain(v) => v,
+impl ParamError {
+    pub fn new(key: &str, message: impl Into<String>) -> ParamError {
+        ParamError {
+            key: key.to_string(),
+            message: message.into(),
         }
     }
+}
 
-    pub fn name(&self) -> &'static str {
-        match self {
-            Vehicle::MovingForce(_) => "moving-force",
-            Vehicle::MovingMass(_) => "moving-mass",
-            Vehicle::SprungMass(_) => "sprung-mass",
-            Vehicle::QuarterCar(_) => "quarter-car",
-            Vehicle::HalfCar(_) => "half-car",
-            Vehicle::AxleTrain(_) => "axle-train",
-        }
-    }
-
-    pub fn validate(&self, file: &str) -> Result<()> {
-        self.model().validate(file)
-    }
-
-    pub fn build(&self, gravity: f64) -> VehicleSystem {
-        self.model().build(gravity)
-    }
-
-    /// Parse the `[vehicle]` table: `model`, an optional `preset`, and the model's own keys,
-    /// which override the preset.
-    pub fn from_table(table: &toml::Table, file: &str, text: &str) -> Result<Vehicle> {
-        let line = |key: &str| crate::input::case::key_line(text, &format!("vehicle.{key}"));
-        let err = |key: &str, message: String| VbiError::Input {
-            file: file.to_string(),
-            line: line(key),
-            key: format!("vehicle.{key}"),
-            message,
-        };
-        let model = match table.get("model") {
-            Some(toml::Value::String(s)) => s.clone(),
-            Some(other) => {
-                return Err(err(
-                    "model",
-                    format!("= {other}: expected one of {}", Self::NAMES.join(" | ")),
-                ))
-            }
-            None => {
-                return Err(err(
-                    "model",
-                    format!("missing: expected one of {}", Self::NAMES.join(" | ")),
-                ))
-            }
-        };
-        let preset = match table.get("preset") {
-            None => None,
-            Some(toml::Value::String(s)) => Some(s.clone()),
-            Some(other) => {
-                return Err(err(
-                    "preset",
-                    format!("= {other}: expected \"seed-half-car\" or \"seed-quarter-car\""),
-                ))
-            }
-        };
-        let mut keys = table.clone();
-        keys.remove("model");
-        keys.remove("preset");
-        let de = |(key, msg): (String, String)| VbiError::Input {
-            file: file.to_string(),
-            line: line(&key),
-            key: format!("vehicle.{key}"),
-            message: format!("{msg} (model \"{model}\")"),
-        };
-        let check_preset = |allowed: &[&str]| -> Result<()> {
-            match &preset {
-                Some(p) if !allowed.contains(&p.as_str()) => Err(err(
-                    "preset",
-                    format!(
-                        "\"{p}\" does not apply to model \"{model}\": expected {}",
-                        if allowed.is_empty() {
-                            "no preset".to_string()
-                        } else {
-                            allowed.join(" or ")
-                        }
-                    ),
-                )),
-                _ => Ok(()),
-            }
-        };
-        let v = match model.as_str() {
-            "moving-force" => {
-                check_preset(&[])?;
-                Vehicle::MovingForce(spec(&keys).map_err(de)?)
-            }
-            "moving-mass" => {
-                check_preset(&[])?;
-                Vehicle::MovingMass(spec(&keys).map_err(de)?)
-            }
-            "sprung-mass" => {
-                check_preset(&[])?;
-                Vehicle::SprungMass(spec(&keys).map_err(de)?)
-            }
-            "quarter-car" => {
-                check_preset(&["seed-quarter-car"])?;
-                let spec: quarter_car::QuarterCarSpec = spec(&keys).map_err(de)?;
-                Vehicle::QuarterCar(spec.resolve(preset.is_some()).map_err(|k| {
-                    err(
-                        k,
-                        "missing: give it, or use preset = \"seed-quarter-car\"".into(),
-                    )
-                })?)
-            }
-            "half-car" => {
-                check_preset(&["seed-half-car"])?;
-                let spec: half_car::HalfCarSpec = spec(&keys).map_err(de)?;
-                Vehicle::HalfCar(spec.resolve(preset.is_some()).map_err(|k| {
-                    err(
-                        k,
-                        "missing: give it, or use preset = \"seed-half-car\"".into(),
-                    )
-                })?)
-            }
-            "axle-train" => Vehicle::AxleTrain(train(&keys, preset.as_deref(), file, &err)?),
-            other => {
-                return Err(err(
-                    "model",
-                    format!(
-                        "\"{other}\" is not a vehicle model: expected one of {}",
-                        Self::NAMES.join(" | ")
-                    ),
-                ))
-            }
-        };
-        v.validate(file).map_err(|e| match e {
-            VbiError::Input {
-                file, key, message, ..
-            } => {
-                let short = key.trim_start_matches("vehicle.").to_string();
-                VbiError::Input {
-                    file,
-                    line: line(&short),
-                    key,
-                    message,
-                }
-            }
-            other => other,
-        })?;
-        Ok(v)
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "`{}`: {}", self.key, self.message)
     }
 }
 
-/// `model = "axle-train"`: `preset = "hslm-a1"` … `"hslm-a10"`, or `path` to an `x_m,load_n`
-/// table (relative to the case file; at most 64 MiB), not both.
-fn train(
-    keys: &toml::Table,
-    preset: Option<&str>,
-    file: &str,
-    err: &dyn Fn(&str, String) -> VbiError,
-) -> Result<AxleTrain> {
-    if let Some(k) = keys.keys().find(|k| k.as_str() != "path") {
-        return Err(err(
-            k,
-            "is not a key of model \"axle-train\": expected preset or path".into(),
-        ));
-    }
-    let path = match keys.get("path") {
-        None => None,
-        Some(toml::Value::String(s)) => Some(s.clone()),
-        Some(other) => {
-            return Err(err(
-                "path",
-                format!("= {other}: expected a file name in quotes"),
-            ))
-        }
-    };
-    match (preset, path) {
-        (Some(p), None) => AxleTrain::preset(p).ok_or_else(|| {
-            err(
-                "preset",
-                format!(
-                    "\"{p}\" is not a train: expected one of {}",
-                    axle_train::preset_names().join(" | ")
-                ),
-            )
-        }),
-        (None, Some(p)) => {
-            let base = std::path::Path::new(file)
-                .parent()
-                .unwrap_or(std::path::Path::new(""));
-            let full = base.join(&p);
-            let text = read_capped(&full)?;
-            AxleTrain::from_csv(&full, &text)
-        }
-        (Some(_), Some(_)) => Err(err(
-            "path",
-            "and preset are both given: expected one of them".into(),
-        )),
-        (None, None) => Err(err(
-            "preset",
-            format!(
-                "missing: give preset = {} or path = \"train.csv\" (columns x_m,load_n)",
-                axle_train::preset_names().join(" | ")
-            ),
-        )),
-    }
-}
-
-/// Read a text file of at most 64 MiB.
-fn read_capped(path: &std::path::Path) -> Result<String> {
-    use std::io::Read;
-    const CAP: u64 = 64 << 20;
-    let f = std::fs::File::open(path).map_err(|e| VbiError::io(path, e))?;
-    let mut text = String::new();
-    f.take(CAP + 1)
-        .read_to_string(&mut text)
-        .map_err(|e| VbiError::io(path, e))?;
-    if text.len() as u64 > CAP {
-        return Err(VbiError::input(
-            &path.display().to_string(),
-            "",
-            "is larger than 64 MiB: expected a train table of at most that size",
-        ));
-    }
-    Ok(text)
-}
-
-/// Deserialize a model's keys. Err((key, message)): serde names unknown and missing keys in
-/// its message, but a wrong type from a `toml::Value` comes without one, so the keys are then
-/// tried one at a time: only the offending one fails other than by a missing field.
-fn spec<T: serde::de::DeserializeOwned>(
-    keys: &toml::Table,
-) -> std::result::Result<T, (String, String)> {
-    toml::Value::Table(keys.clone())
-        .try_into::<T>()
-        .map_err(|e| {
-            let msg = crate::input::case::with_suggestion(&e.message().trim().replace('\n', " "));
-            let mut key = msg.split('`').nth(1).unwrap_or("").to_string();
-            if key.is_empty() {
-                let culprit = keys.iter().find(|(k, v)| {
-                    let one = toml::Table::from_iter([((*k).clone(), (*v).clone())]);
-                    toml::Value::Table(one)
-                        .try_into::<T>()
-                        .is_err_and(|e| !e.message().contains("missing field"))
-                });
-                if let Some((k, _)) = culprit {
-                    key = k.clone();
-                }
-            }
-            (key, crate::input::case::plain_types(&msg))
-        })
-}
-
-/// Check a value is finite and > 0 (or ≥ 0 when `zero_ok`); errors name `vehicle.<key>`.
-pub(crate) fn check(file: &str, key: &str, v: f64, zero_ok: bool, unit: &str) -> Result<()> {
+/// Check a value is finite and > 0 (or ≥ 0 when `zero_ok`), in `unit`.
+pub(crate) fn check(key: &str, v: f64, zero_ok: bool, unit: &str) -> Result<(), ParamError> {
     let ok = v.is_finite() && (v > 0.0 || zero_ok && v == 0.0);
     if ok {
         Ok(())
     } else {
         let what = if zero_ok { ">= 0" } else { "> 0" };
-        Err(VbiError::Input {
-            file: file.to_string(),
-            line: None,
-            key: format!("vehicle.{key}"),
-            message: format!("= {v}: expected a finite number {what} in {unit}"),
-        })
+        Err(ParamError::new(
+            key,
+            format!("= {v}: expected a finite number {what} in {unit}"),
+        ))
+    }
+}
+
+/// A model's parameters: `validate()` then `build()`. Its keys are its serde field names; a
+/// model with presets names them in `presets()` and returns them from `preset()`.
+pub trait VehicleModel {
+    fn validate(&self) -> Result<(), ParamError>;
+    fn build(&self, gravity: f64) -> VehicleSystem;
+    /// The names `preset = "..."` may take for this model.
+    fn presets() -> Vec<String>
+    where
+        Self: Sized,
+    {
+        Vec::new()
+    }
+    fn preset(_name: &str) -> Option<Self>
+    where
+        Self: Sized,
+    {
+        None
+    }
+}
+
+/// The registry: each model's variant and its `model = "..."` name, written once; the enum
+/// and every dispatch below are generated from this list.
+macro_rules! registry {
+    ($($variant:ident => $name:literal),* $(,)?) => {
+        /// The vehicle models, chosen by `model = "..."` in `[vehicle]`.
+        #[derive(Debug, Clone, PartialEq, Serialize)]
+        #[serde(untagged)]
+        pub enum Vehicle {
+            $($variant($variant)),*
+        }
+
+        impl Vehicle {
+            pub const NAMES: &'static [&'static str] = &[$($name),*];
+
+            fn model(&self) -> &dyn VehicleModel {
+                match self {
+                    $(Vehicle::$variant(v) => v),*
+                }
+            }
+
+            pub fn name(&self) -> &'static str {
+                match self {
+                    $(Vehicle::$variant(_) => $name),*
+                }
+            }
+
+            /// The model named `model` from its keys; `None` for an unknown name.
+            pub fn deserialize_model<'de, D: serde::Deserializer<'de>>(
+                model: &str,
+                keys: D,
+            ) -> Option<std::result::Result<Vehicle, D::Error>> {
+                match model {
+                    $($name => Some($variant::deserialize(keys).map(Vehicle::$variant)),)*
+                    _ => None,
+                }
+            }
+
+            /// The presets of the model named `model`.
+            pub fn presets(model: &str) -> Vec<String> {
+                match model {
+                    $($name => $variant::presets(),)*
+                    _ => Vec::new(),
+                }
+            }
+
+            /// Preset `preset` of the model named `model`.
+            pub fn preset(model: &str, preset: &str) -> Option<Vehicle> {
+                match model {
+                    $($name => $variant::preset(preset).map(Vehicle::$variant),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+registry! {
+    MovingForce => "moving-force",
+    MovingMass => "moving-mass",
+    SprungMass => "sprung-mass",
+    QuarterCar => "quarter-car",
+    HalfCar => "half-car",
+    AxleTrain => "axle-train",
+}
+
+impl Vehicle {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.model().validate()
+    }
+
+    pub fn build(&self, gravity: f64) -> VehicleSystem {
+        self.model().build(gravity)
     }
 }
 

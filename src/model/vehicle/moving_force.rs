@@ -1,11 +1,10 @@
 //! Constant axle loads at fixed spacings, no interaction (Frýba 1999, ch. 1).
 
-use super::{Axle, Contact, VehicleModel, VehicleSystem};
-use crate::error::{Result, VbiError};
+use super::{Axle, Contact, ParamError, VehicleModel, VehicleSystem};
 use nalgebra::DMatrix;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MovingForce {
     /// downward axle loads, N
@@ -47,13 +46,12 @@ pub(crate) fn axle_train(
 
 /// Shared checks of an axle list: same length as the offsets, offsets from 0, non-decreasing.
 pub(crate) fn check_axles(
-    file: &str,
     values: &[f64],
     key: &str,
     unit: &str,
     offsets: &[f64],
-) -> Result<()> {
-    let err = |k: &str, m: String| VbiError::input(file, &format!("vehicle.{k}"), m);
+) -> Result<(), ParamError> {
+    let err = |k: &str, m: String| ParamError::new(k, m);
     if values.is_empty() {
         return Err(err(
             key,
@@ -99,8 +97,8 @@ pub(crate) fn check_axles(
 }
 
 impl VehicleModel for MovingForce {
-    fn validate(&self, file: &str) -> Result<()> {
-        check_axles(file, &self.loads, "loads", "N", &self.offsets)
+    fn validate(&self) -> Result<(), ParamError> {
+        check_axles(&self.loads, "loads", "N", &self.offsets)
     }
 
     fn build(&self, g: f64) -> VehicleSystem {

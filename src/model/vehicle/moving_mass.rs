@@ -2,11 +2,10 @@
 //! ∂²y/∂t² + 2v ∂²y/∂x∂t + v² ∂²y/∂x² + a ∂y/∂x).
 
 use super::moving_force::{axle_train, check_axles};
-use super::{Axle, Contact, VehicleModel, VehicleSystem};
-use crate::error::Result;
-use serde::Deserialize;
+use super::{Axle, Contact, ParamError, VehicleModel, VehicleSystem};
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MovingMass {
     /// kg
@@ -17,8 +16,8 @@ pub struct MovingMass {
 }
 
 impl VehicleModel for MovingMass {
-    fn validate(&self, file: &str) -> Result<()> {
-        check_axles(file, &self.masses, "masses", "kg", &self.offsets)
+    fn validate(&self) -> Result<(), ParamError> {
+        check_axles(&self.masses, "masses", "kg", &self.offsets)
     }
 
     fn build(&self, g: f64) -> VehicleSystem {

@@ -1,19 +1,27 @@
 //! The seed's simple quarter-car (SQC, Fig. 1, eq. 1): unsprung M1 on the tyre K1/C1, sprung M2
 //! on the suspension K2/C2.
 
-use super::{check, Axle, Contact, HalfCar, Springs, VehicleModel, VehicleSystem};
-use crate::error::Result;
-use crate::results::weighting::Weighting;
+use super::VehicleSystem;
+use super::{check, Axle, ComfortPoint, Contact, HalfCar, ParamError, Springs, VehicleModel};
+use crate::model::weighting::Weighting;
 use nalgebra::DMatrix;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, PartialEq)]
+/// Masses (kg), stiffnesses (N/m) and dampers (N s/m); the `[vehicle]` keys are M1 … C2.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct QuarterCar {
+    #[serde(rename = "M1")]
     pub m1: f64,
+    #[serde(rename = "M2")]
     pub m2: f64,
+    #[serde(rename = "K1")]
     pub k1: f64,
+    #[serde(rename = "K2")]
     pub k2: f64,
+    #[serde(rename = "C1")]
     pub c1: f64,
+    #[serde(rename = "C2")]
     pub c2: f64,
 }
 
@@ -33,46 +41,22 @@ impl QuarterCar {
     }
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct QuarterCarSpec {
-    #[serde(rename = "M1")]
-    m1: Option<f64>,
-    #[serde(rename = "M2")]
-    m2: Option<f64>,
-    #[serde(rename = "K1")]
-    k1: Option<f64>,
-    #[serde(rename = "K2")]
-    k2: Option<f64>,
-    #[serde(rename = "C1")]
-    c1: Option<f64>,
-    #[serde(rename = "C2")]
-    c2: Option<f64>,
-}
-
-impl QuarterCarSpec {
-    pub fn resolve(&self, preset: bool) -> std::result::Result<QuarterCar, &'static str> {
-        let s = QuarterCar::seed();
-        let pick = |v: Option<f64>, d: f64, key: &'static str| v.or(preset.then_some(d)).ok_or(key);
-        Ok(QuarterCar {
-            m1: pick(self.m1, s.m1, "M1")?,
-            m2: pick(self.m2, s.m2, "M2")?,
-            k1: pick(self.k1, s.k1, "K1")?,
-            k2: pick(self.k2, s.k2, "K2")?,
-            c1: pick(self.c1, s.c1, "C1")?,
-            c2: pick(self.c2, s.c2, "C2")?,
-        })
-    }
-}
-
 impl VehicleModel for QuarterCar {
-    fn validate(&self, file: &str) -> Result<()> {
-        check(file, "M1", self.m1, false, "kg")?;
-        check(file, "M2", self.m2, false, "kg")?;
-        check(file, "K1", self.k1, false, "N/m")?;
-        check(file, "K2", self.k2, false, "N/m")?;
-        check(file, "C1", self.c1, true, "N s/m")?;
-        check(file, "C2", self.c2, true, "N s/m")
+    fn validate(&self) -> Result<(), ParamError> {
+        check("M1", self.m1, false, "kg")?;
+        check("M2", self.m2, false, "kg")?;
+        check("K1", self.k1, false, "N/m")?;
+        check("K2", self.k2, false, "N/m")?;
+        check("C1", self.c1, true, "N s/m")?;
+        check("C2", self.c2, true, "N s/m")
+    }
+
+    fn presets() -> Vec<String> {
+        vec!["seed-quarter-car".into()]
+    }
+
+    fn preset(name: &str) -> Option<QuarterCar> {
+        (name == "seed-quarter-car").then(QuarterCar::seed)
     }
 
     fn build(&self, g: f64) -> VehicleSystem {
@@ -97,7 +81,7 @@ impl VehicleModel for QuarterCar {
             cg_offset: 0.0,
             total_mass: self.m1 + self.m2,
             // the sprung mass carries the people (seed §5: SQC)
-            comfort_points: vec![super::ComfortPoint::new("body", 1, Weighting::Wk)],
+            comfort_points: vec![ComfortPoint::new("body", 1, Weighting::Wk)],
         }
     }
 }

@@ -1,13 +1,12 @@
 //! One mass on a spring and dashpot over a massless wheel: the classic 1-DOF verification
 //! vehicle (e.g. Yang & Yau 1997; Biggs 1964 §8.4).
 
-use super::{check, Axle, Contact, Springs, VehicleModel, VehicleSystem};
-use crate::error::Result;
-use crate::results::weighting::Weighting;
+use super::{check, Axle, ComfortPoint, Contact, ParamError, Springs, VehicleModel, VehicleSystem};
+use crate::model::weighting::Weighting;
 use nalgebra::DMatrix;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SprungMass {
     /// kg
@@ -20,10 +19,10 @@ pub struct SprungMass {
 }
 
 impl VehicleModel for SprungMass {
-    fn validate(&self, file: &str) -> Result<()> {
-        check(file, "mass", self.mass, false, "kg")?;
-        check(file, "stiffness", self.stiffness, false, "N/m")?;
-        check(file, "damping", self.damping, true, "N s/m")
+    fn validate(&self) -> Result<(), ParamError> {
+        check("mass", self.mass, false, "kg")?;
+        check("stiffness", self.stiffness, false, "N/m")?;
+        check("damping", self.damping, true, "N s/m")
     }
 
     fn build(&self, g: f64) -> VehicleSystem {
@@ -45,7 +44,7 @@ impl VehicleModel for SprungMass {
             }],
             cg_offset: 0.0,
             total_mass: self.mass,
-            comfort_points: vec![super::ComfortPoint::new("body", 0, Weighting::Wk)],
+            comfort_points: vec![ComfortPoint::new("body", 0, Weighting::Wk)],
         }
     }
 }

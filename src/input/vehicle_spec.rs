@@ -1,0 +1,161 @@
+//! The `[vehicle]` table into a model value: `model`, an optional `preset` and the model's own
+//! keys (which override the preset); a train from a preset or a table file. Every error is
+//! located here, at the key's line in the case file.
+
+use crate::error::{Result, VbiError};
+use crate::input::diagnostics::{key_line, plain_types, with_suggestion};
+use crate::model::vehicle::{preset_names, AxleTrain, ParamError, Vehicle};
+
+/// Where the `[vehicle]` table is: the case's name (for messages and relative paths) and text.
+struct At<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl At<'_> {
+    /// An input error about `vehicle.<key>` at the key's line.
+    fn err(&self, key: &str, message: String) -> VbiError {
+        VbiError::Input {
+            file: self.file.to_string(),
+            line: key_line(self.text, &format!("vehicle.{key}")),
+            key: format!("vehicle.{key}"),
+            message,
+        }
+    }
+
+    /// A model's range error, located.
+    fn param(&self, e: ParamError) -> VbiError {
+        self.err(&e.key, e.message)
+    }
+}
+
+/// Parse and validate the `[vehicle]` table of the case `file` (its text `text`).
+pub fn from_table(table: &toml::Table, file: &str, text: &str) -> Result<Vehicle> {
+    let at = At { file, text };
+    let names = Vehicle::NAMES.join(" | ");
+    let model = match table.get("model") {
+        Some(toml::Value::String(s)) => s.clone(),
+        Some(other) => return Err(at.err("model", format!("= {other}: expected one of {names}"))),
+        None => return Err(at.err("model", format!("missing: expected one of {names}"))),
+    };
+    let preset = match table.get("preset") {
+        None => None,
+        Some(toml::Value::String(s)) => Some(s.clone()),
+        Some(other) => {
+            return Err(at.err(
+                "preset",
+                format!("= {other}: expected \"seed-half-car\" or \"seed-quarter-car\""),
+            ))
+        }
+    };
+    let mut keys = table.clone();
+    keys.remove("model");
+    keys.remove("preset");
+    let v = if model == "axle-train" {
+        Vehicle::AxleTrain(train(&keys, preset.as_deref(), &at)?)
+    } else if Vehicle::NAMES.contains(&model.as_str()) {
+        from_keys(&model, preset.as_deref(), keys, &at)?
+    } else {
+        return Err(at.err(
+            "model",
+            format!("\"{model}\" is not a vehicle model: expected one of {names}"),
+        ));
+    };
+    v.validate().map_err(|e| at.param(e))?;
+    Ok(v)
+}
+
+/// A model from its keys over its preset's values (when a preset is named).
+fn from_keys(model: &str, preset: Option<&str>, keys: toml::Table, at: &At) -> Result<Vehicle> {
+    let allowed = Vehicle::presets(model);
+    let mut table = toml::Table::new();
+    if let Some(p) = preset {
+        let base = Vehicle::preset(model, p).ok_or_else(|| {
+            at.err(
+                "preset",
+                format!(
+                    "\"{p}\" does not apply to model \"{model}\": expected {}",
+                    if allowed.is_empty() {
+                        "no preset".to_string()
+                    } else {
+                        allowed.join(" or ")
+                    }
+                ),
+            )
+        })?;
+        if let Ok(toml::Value::Table(t)) = toml::Value::try_from(&base) {
+            table = t;
+        }
+    }
+    table.extend(keys.clone());
+    let de = |v: toml::Value| Vehicle::deserialize_model(model, v).expect("a registered model");
+    de(toml::Value::Table(table)).map_err(|e| {
+        let msg = with_suggestion(&e.message().trim().replace('\n', " "));
+        let mut key = msg.split('`').nth(1).unwrap_or("").to_string();
+        if msg.starts_with("missing field") && !allowed.is_empty() {
+            return at.err(
+                &key,
+                format!("missing: give it, or use preset = \"{}\"", allowed[0]),
+            );
+        }
+        if key.is_empty() {
+            // serde names unknown and missing keys, but a wrong type from a `toml::Value` comes
+            // without one: try the keys one at a time; only the culprit fails other than by a
+            // missing field
+            let culprit = keys.iter().find(|(k, v)| {
+                let one = toml::Table::from_iter([((*k).clone(), (*v).clone())]);
+                de(toml::Value::Table(one)).is_err_and(|e| !e.message().contains("missing field"))
+            });
+            if let Some((k, _)) = culprit {
+                key = k.clone();
+            }
+        }
+        at.err(&key, format!("{} (model \"{model}\")", plain_types(&msg)))
+    })
+}
+
+/// `model = "axle-train"`: `preset = "hslm-a1"` … `"hslm-a10"`, or `path` to an `x_m,load_n`
+/// table (relative to the case file), not both.
+fn train(keys: &toml::Table, preset: Option<&str>, at: &At) -> Result<AxleTrain> {
+    if let Some(k) = keys.keys().find(|k| k.as_str() != "path") {
+        return Err(at.err(
+            k,
+            "is not a key of model \"axle-train\": expected preset or path".into(),
+        ));
+    }
+    let path = match keys.get("path") {
+        None => None,
+        Some(toml::Value::String(s)) => Some(s.clone()),
+        Some(other) => {
+            return Err(at.err("path", format!("= {other}: expected a file name in quotes")))
+        }
+    };
+    match (preset, path) {
+        (Some(p), None) => AxleTrain::preset(p).ok_or_else(|| {
+            at.err(
+                "preset",
+                format!(
+                    "\"{p}\" is not a train: expected one of {}",
+                    preset_names().join(" | ")
+                ),
+            )
+        }),
+        (None, Some(p)) => {
+            let base = std::path::Path::new(at.file)
+                .parent()
+                .unwrap_or(std::path::Path::new(""));
+            crate::input::train_table::load(&base.join(&p))
+        }
+        (Some(_), Some(_)) => Err(at.err(
+            "path",
+            "and preset are both given: expected one of them".into(),
+        )),
+        (None, None) => Err(at.err(
+            "preset",
+            format!(
+                "missing: give preset = {} or path = \"train.csv\" (columns x_m,load_n)",
+                preset_names().join(" | ")
+            ),
+        )),
+    }
+}
