@@ -159,3 +159,63 @@ fn train(keys: &toml::Table, preset: Option<&str>, at: &At) -> Result<AxleTrain>
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::vehicle::{HalfCar, QuarterCar};
+
+    fn parse(text: &str) -> Result<Vehicle> {
+        let doc: toml::Table = toml::from_str(text).unwrap();
+        let t = doc["vehicle"].as_table().unwrap();
+        from_table(t, "case.toml", text)
+    }
+
+    #[test]
+    fn keys_override_the_preset_and_a_missing_key_names_the_preset() {
+        let v = parse("[vehicle]\nmodel = \"half-car\"\npreset = \"seed-half-car\"\nms = 2000.0\n")
+            .unwrap();
+        assert_eq!(
+            v,
+            Vehicle::HalfCar(HalfCar {
+                ms: 2000.0,
+                ..HalfCar::seed()
+            })
+        );
+        let v =
+            parse("[vehicle]\nmodel = \"quarter-car\"\npreset = \"seed-quarter-car\"\n").unwrap();
+        assert_eq!(v, Vehicle::QuarterCar(QuarterCar::seed()));
+        let e = parse("[vehicle]\nmodel = \"quarter-car\"\nM1 = 1.0\n").unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("`vehicle.M2`") && msg.contains("preset = \"seed-quarter-car\""),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn range_and_type_errors_are_located_at_the_key() {
+        let text = "[vehicle]\nmodel = \"sprung-mass\"\nmass = 1.0\nstiffness = -5.0\n";
+        match parse(text) {
+            Err(VbiError::Input {
+                line, key, message, ..
+            }) => {
+                assert_eq!((line, key.as_str()), (Some(4), "vehicle.stiffness"));
+                assert!(
+                    message.contains("= -5") && message.contains("N/m"),
+                    "{message}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        let text = "[vehicle]\nmodel = \"sprung-mass\"\nmass = \"heavy\"\nstiffness = 5.0\n";
+        match parse(text) {
+            Err(VbiError::Input { line, key, .. }) => {
+                assert_eq!((line, key.as_str()), (Some(3), "vehicle.mass"))
+            }
+            other => panic!("{other:?}"),
+        }
+        let e = parse("[vehicle]\nmodel = \"moving-force\"\npreset = \"x\"\nloads = [1.0]\n");
+        assert!(e.unwrap_err().to_string().contains("expected no preset"));
+    }
+}
