@@ -2,6 +2,12 @@
 //! `VehicleSystem`: mass, damping and stiffness matrices over its DOFs (tyres grounded), its
 //! axles, and its static axle loads (seed eq. 10). Displacements are measured from static
 //! equilibrium, upward positive, as in the seed (§3.1).
+//!
+//! A new model is one file here (its params struct with serde field names as its `[vehicle]`
+//! keys, `VehicleModel`: `validate()`, `build()`, optional presets) plus its `mod` line and one
+//! line in `registry!` below; the input layer (`input/vehicle_spec.rs`) needs no change. Nothing
+//! here reads a file or knows a line number: `validate()` returns a [`ParamError`] naming the
+//! key, the value and the unit, which the input layer locates.
 
 mod axle_train;
 mod half_car;
