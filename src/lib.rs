@@ -13,6 +13,7 @@ mod progress;
 mod reference;
 mod report;
 mod results;
+pub mod samples;
 mod studies;
 
 // The API: the types a study is built from, and the function families by name.
@@ -29,7 +30,7 @@ pub use input::case::{Case, CaseSource, MAX_ELEMENTS, SEED_CASE};
 pub use modal::dopri::DopriParams;
 pub use modal::integrator::{simulate_modal, simulate_modal_traffic, ModalBasis};
 pub use model::direction::Direction;
-pub use model::mesh::{Mesh, Section};
+pub use model::mesh::{Beam, Mesh, Section};
 pub use model::road::Road;
 pub use model::run_params::RunParams;
 pub use model::scenario::{fastest_mode, BridgeModel, Method, Scenario};

@@ -37,6 +37,7 @@ impl BridgeModel {
                     ei: b.e.unwrap_or_default() * b.i.unwrap_or_default(),
                     mass: b.mass_per_length.unwrap_or_default(),
                     damping: b.damping_per_length.unwrap_or(0.0),
+                    beam: Default::default(),
                 };
                 let supports: Vec<_> = b.supports.iter().flatten().map(|s| s.0).collect();
                 let spans = b.spans.clone().unwrap_or_default();
@@ -113,7 +114,7 @@ impl Scenario {
                     crate::model::road::Road::iso8608(class, r.seed.unwrap_or(1), deck)
                         .ok_or_else(|| case.error("road.class", "expected \"A\" to \"H\""))?
                 }
-                "file" => crate::model::road::Road::from_csv(
+                "file" => crate::input::road_table::load(
                     &case.source.resolve(r.path.as_deref().unwrap_or("")),
                     deck,
                 )?,
