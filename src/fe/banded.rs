@@ -12,7 +12,7 @@
 //! (zero before column 0) and then 1/dᵢ, so the forward pass reads one contiguous strip per
 //! row and the backward pass reads column i of L at stride b.
 
-use crate::fe::factor::FactorError;
+use crate::fe::factor_error::FactorError;
 
 /// L D Lᵀ = A, A symmetric positive definite with half-bandwidth `b`.
 #[derive(Debug, Clone)]

@@ -6,6 +6,7 @@ pub mod contact;
 pub mod coupled;
 pub mod element;
 pub mod factor;
+pub mod factor_error;
 pub mod modes;
 pub mod newmark;
 pub mod recovery;
