@@ -7,6 +7,7 @@ pub mod coupled;
 pub mod coupling;
 pub mod element;
 pub mod factor;
+pub mod factor_error;
 pub mod modes;
 pub mod newmark;
 pub mod prepared;
