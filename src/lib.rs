@@ -1,8 +1,10 @@
 //! vbi — vehicle–bridge interaction with Hermite beam finite elements.
 //!
-//! Layers, each a folder, importing only from the layers above it in this list:
-//! `model` (plain physics values) ← `input` (files into model values) ← `reference`, `results`
-//! ← `modal`, `fe` ← `studies` ← `report` ← the CLI in `main.rs`.
+//! Layers, each a folder, importing only from the layers before it in this list (checked by
+//! tests/layers.rs): `model` (plain physics values) → `reference` (closed forms), `results`
+//! (what a run produces) → `fe`, `modal` (the two solution methods) → `input` (files into a
+//! checked scenario; it asks fe about the discretisation's limits) → `samples` → `studies`
+//! (many runs) → `report` (files, figures) → the CLI in `main.rs` and `cli/`.
 
 mod error;
 mod fe;
@@ -49,5 +51,14 @@ pub use input::{diagnostics, mesh_file};
 pub use progress::with_hook;
 pub use reference::{analytic, closed_form};
 pub use report::{figures, output, plot, tables};
-pub use results::{comfort, response, weighting};
+pub use results::{response, weighting};
+
+/// ISO 2631-1 measures (`results::comfort`) and the acceleration histories they read
+/// (`input::history_file`).
+pub mod comfort {
+    pub use crate::input::history_file::{
+        read_history, History, Resampling, MAX_FILE_BYTES, UNIFORM_STEP_TOLERANCE,
+    };
+    pub use crate::results::comfort::*;
+}
 pub use studies::{budget, convergence, validation};

@@ -1,4 +1,4 @@
-//! DOF map with constrained DOFs eliminated, and the sparse global M, K, C of the bridge.
+//! The sparse global M, K, C of the bridge over the free DOFs (`model::dof_map`).
 //!
 //! One symmetric sparsity pattern (both triangles, compressed columns) is built once from the
 //! element connectivity; M, K and C are value arrays over that same pattern, so any combination
@@ -6,53 +6,8 @@
 //! calling `element`.
 
 use crate::fe::element::Element;
+pub use crate::model::dof_map::DofMap;
 use crate::model::mesh::Mesh;
-
-/// Global equation number of each nodal DOF (deflection, rotation); `None` where a support
-/// removes it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DofMap {
-    pub node_dofs: Vec<[Option<usize>; 2]>,
-    pub count: usize,
-}
-
-impl DofMap {
-    pub fn new(mesh: &Mesh) -> DofMap {
-        let mut fixed = vec![[false; 2]; mesh.nodes.len()];
-        for &(node, s) in &mesh.supports {
-            let c = s.constrains();
-            fixed[node][0] |= c[0];
-            fixed[node][1] |= c[1];
-        }
-        let mut count = 0;
-        let node_dofs = fixed
-            .iter()
-            .map(|f| {
-                let mut d = [None; 2];
-                for k in 0..2 {
-                    if !f[k] {
-                        d[k] = Some(count);
-                        count += 1;
-                    }
-                }
-                d
-            })
-            .collect();
-        DofMap { node_dofs, count }
-    }
-
-    /// Equation numbers of the 4 element DOFs [w₀, θ₀, w₁, θ₁].
-    pub fn element(&self, e: usize) -> [Option<usize>; 4] {
-        let a = self.node_dofs[e];
-        let b = self.node_dofs[e + 1];
-        [a[0], a[1], b[0], b[1]]
-    }
-
-    /// Element nodal values gathered from a global vector (zero on constrained DOFs).
-    pub fn gather(&self, e: usize, global: &[f64]) -> [f64; 4] {
-        self.element(e).map(|d| d.map_or(0.0, |i| global[i]))
-    }
-}
 
 /// "the rotation of node 12 (x = 48 m)" for equation number `dof`.
 pub fn describe_dof(mesh: &Mesh, sys: &BridgeSystem, dof: usize) -> Option<String> {

@@ -3,11 +3,12 @@
 //! the warnings a user should see.
 
 use crate::error::Result;
+use crate::fe::element::Element;
 use crate::input::case::{Case, RayleighSpec};
 use crate::input::mesh_file;
 use crate::model::mesh::{Mesh, Section};
 use crate::model::run_params::RunParams;
-use crate::model::scenario::{fastest_mode, highest_omega, BridgeModel, Rayleigh, Scenario};
+use crate::model::scenario::{fastest_mode, BridgeModel, Rayleigh, Scenario};
 use crate::model::traffic::{PlacedVehicle, Placement};
 use crate::model::vehicle::VehicleSystem;
 
@@ -51,7 +52,7 @@ impl BridgeModel {
         };
         let rayleigh = b.rayleigh.as_ref().map(Rayleigh::from_spec);
         if let Some(Rayleigh::Ratio { modes: [i, j], .. }) = rayleigh {
-            let dofs = crate::fe::assembly::DofMap::new(&mesh).count;
+            let dofs = crate::model::dof_map::DofMap::new(&mesh).count;
             if i.max(j) > dofs {
                 return Err(case.error(
                     "bridge.rayleigh.modes",
@@ -180,6 +181,16 @@ impl Scenario {
             warnings,
         })
     }
+}
+
+/// An upper bound (rad/s) on the highest natural frequency of the bridge mesh (its stiffest
+/// element, `Element::highest_omega`) and of the vehicle on rigid ground.
+fn highest_omega(mesh: &Mesh, vehicle: &crate::model::vehicle::VehicleSystem) -> f64 {
+    let bridge = (0..mesh.element_count())
+        .map(|e| Element::of(mesh, e).highest_omega())
+        .fold(0.0, f64::max);
+    let car = fastest_mode(vehicle).map_or(0.0, |(f, _)| 2.0 * std::f64::consts::PI * f);
+    bridge.max(car)
 }
 
 /// The remarks a user should see about the run's time step and Newmark parameters.

@@ -2,7 +2,7 @@
 //! without gaps and cover the deck. Errors name the file and the row's line.
 
 use crate::error::{Result, VbiError};
-use crate::input::case::read_input;
+use crate::input::read::read_input;
 use crate::model::road::Road;
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! `AxleTrain`; errors name the file, the line and the column.
 
 use crate::error::{Result, VbiError};
-use crate::input::case::read_input;
+use crate::input::read::read_input;
 use crate::model::vehicle::AxleTrain;
 use std::path::Path;
 

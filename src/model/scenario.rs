@@ -35,16 +35,6 @@ pub struct BridgeModel {
     pub rayleigh: Option<Rayleigh>,
 }
 
-/// An upper bound (rad/s) on the highest natural frequency of the bridge mesh (its stiffest
-/// element, `Element::highest_omega`) and of the vehicle on rigid ground.
-pub fn highest_omega(mesh: &Mesh, vehicle: &crate::model::vehicle::VehicleSystem) -> f64 {
-    let bridge = (0..mesh.element_count())
-        .map(|e| crate::fe::element::Element::of(mesh, e).highest_omega())
-        .fold(0.0, f64::max);
-    let car = fastest_mode(vehicle).map_or(0.0, |(f, _)| 2.0 * std::f64::consts::PI * f);
-    bridge.max(car)
-}
-
 /// The vehicle's highest natural frequency (Hz) and its period (s), tyres on rigid ground.
 pub fn fastest_mode(v: &crate::model::vehicle::VehicleSystem) -> Option<(f64, f64)> {
     if v.dofs() == 0 {

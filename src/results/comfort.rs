@@ -9,9 +9,6 @@
 //! window that starts late enough.
 
 use crate::error::{Result, VbiError};
-pub use crate::input::history_file::{
-    read_history, History, Resampling, MAX_FILE_BYTES, UNIFORM_STEP_TOLERANCE,
-};
 use crate::results::weighting::{round_sig, Weighting, WeightingFilter};
 use serde::Serialize;
 

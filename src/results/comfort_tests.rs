@@ -1,4 +1,5 @@
 use super::*;
+use crate::input::history_file::read_history;
 use std::f64::consts::{PI, SQRT_2};
 
 fn sine(f: f64, amplitude: f64, seconds: f64, fs: f64) -> Vec<f64> {
