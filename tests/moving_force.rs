@@ -2,6 +2,7 @@
 //! linearity, and energy conservation in free vibration.
 
 use vbi::analytic::{self, HingedBeam};
+use vbi::rel_l2;
 use vbi::BridgeSystem;
 use vbi::Road;
 use vbi::Support;
@@ -54,12 +55,6 @@ fn run(
         ..Default::default()
     };
     simulate(&mesh, &sys, &veh, &Road::Smooth, &p).unwrap()
-}
-
-fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
-    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
-    let den: f64 = b.iter().map(|y| y * y).sum();
-    (num / den).sqrt()
 }
 
 #[test]

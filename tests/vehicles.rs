@@ -1,6 +1,7 @@
 //! Coupled crossings: the seed case end to end, the crossing time, and the limits that tie the
 //! vehicle models to each other (each limit exercises a different contact path).
 
+use vbi::rel_l2;
 use vbi::BridgeSystem;
 use vbi::Case;
 use vbi::Road;
@@ -30,11 +31,6 @@ fn cross(v: &Vehicle, speed: f64, dt: f64) -> RunResult {
         ..Default::default()
     };
     simulate(&mesh, &sys, &v.build(9.81), &Road::Smooth, &p).unwrap()
-}
-
-fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
-    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
-    (num / b.iter().map(|y| y * y).sum::<f64>()).sqrt()
 }
 
 #[test]

@@ -1,6 +1,10 @@
 //! Files written for the user: atomic outputs, CSV tables, figures and plots.
 
+pub mod convergence_files;
+pub mod figure_specs;
 pub mod figures;
 pub mod output;
+pub mod output_dir;
 pub mod plot;
+pub mod plot_waterfall;
 pub mod tables;

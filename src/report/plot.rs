@@ -8,16 +8,17 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::{DashedPathElement, DynElement, IntoDynElement};
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+pub use crate::report::plot_waterfall::Waterfall;
+
 /// Figure size in pixels (PNG) and user units (SVG).
 const SIZE: (u32, u32) = (1200, 800);
 /// Font family under which the embedded font is registered.
-const FONT: &str = "sans-serif";
+pub(super) const FONT: &str = "sans-serif";
 /// Line colours (Tableau 10), cycled over the series.
 const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
@@ -56,40 +57,11 @@ pub struct LinePlot<'a> {
     pub y_range: Option<(f64, f64)>,
 }
 
-/// A waterfall (stacked offset curves) of a field f(x, t): curve k is drawn at height
-/// `times[k] + s·values[k][i]`, where `s` makes `peak` (default: the largest |f| of the drawn
-/// curves) equal to `amplitude_fraction` times the mean spacing between the times. Curves in
-/// front (earlier times) hide the parts of later curves that fall behind them; a scale bar at
-/// the right shows `peak` in units of `value_label`; the `supports` are marked on the x axis.
-pub struct Waterfall<'a> {
-    /// Caption above the chart (may be empty).
-    pub title: &'a str,
-    /// Horizontal axis description, units included.
-    pub x_label: &'a str,
-    /// Vertical (time) axis description, units included.
-    pub t_label: &'a str,
-    /// Description of the plotted field, units included (shown by the scale bar).
-    pub value_label: &'a str,
-    /// Positions shared by all curves.
-    pub x: &'a [f64],
-    /// One time per curve.
-    pub times: &'a [f64],
-    /// `values[k][i] = f(x[i], times[k])`.
-    pub values: &'a [Vec<f64>],
-    /// Largest |f| as a multiple of the time spacing between curves (e.g. 3.0).
-    pub amplitude_fraction: f64,
-    /// The |f| the scale bar stands for: the field's true peak when the curves are a sample of
-    /// its history; `None`: the largest drawn |f|.
-    pub peak: Option<f64>,
-    /// x of the supports, marked by triangles under the curves and faint vertical lines.
-    pub supports: &'a [f64],
-}
-
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-type Segments = Vec<Vec<(f64, f64)>>;
+pub(super) type Segments = Vec<Vec<(f64, f64)>>;
 
 /// A figure whose data has been checked, drawable on any backend.
-trait Figure {
+pub(super) trait Figure {
     /// Draws the whole figure onto `root`.
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>;
 }
@@ -196,163 +168,8 @@ impl Figure for Lines<'_, '_> {
     }
 }
 
-impl Waterfall<'_> {
-    /// Draw both files; the vertical range fits all drawn (finite) curve points with 5 %
-    /// margins.
-    pub fn write(&self, stem: &Path) -> Result<(), PlotError> {
-        let fail = |m: String| PlotError::Draw(format!("{}: {m}", stem.display()));
-        if self.times.is_empty() || self.x.is_empty() {
-            return Err(fail("waterfall needs at least one x and one time".into()));
-        }
-        if self.values.len() != self.times.len() {
-            return Err(fail(format!(
-                "{} times but {} curves",
-                self.times.len(),
-                self.values.len()
-            )));
-        }
-        if let Some(k) = self.values.iter().position(|v| v.len() != self.x.len()) {
-            return Err(fail(format!(
-                "curve {k} has {} values for {} x",
-                self.values[k].len(),
-                self.x.len()
-            )));
-        }
-        if !(self.amplitude_fraction.is_finite() && self.amplitude_fraction > 0.0) {
-            return Err(fail("amplitude_fraction must be finite and > 0".into()));
-        }
-        let t = bounds(self.times.iter().copied()).ok_or_else(|| fail("no finite time".into()))?;
-        let fmax = self.values.iter().flatten().filter(|v| v.is_finite());
-        let fmax = fmax.fold(0.0f64, |m, v| m.max(v.abs()));
-        let n = self.times.iter().filter(|t| t.is_finite()).count();
-        // Mean spacing of the times (1 time unit for a single curve).
-        let dt = if n > 1 {
-            (t.1 - t.0) / (n - 1) as f64
-        } else {
-            1.0
-        };
-        let fmax = match self.peak {
-            Some(p) if p.is_finite() && p > 0.0 => p,
-            _ => fmax,
-        };
-        let bar = self.amplitude_fraction * dt;
-        let scale = if fmax > 0.0 { bar / fmax } else { 0.0 };
-        let mut order: Vec<usize> = (0..self.times.len())
-            .filter(|&k| self.times[k].is_finite())
-            .collect();
-        // Back to front: latest time first, so earlier curves are drawn over it.
-        order.sort_by(|&a, &b| self.times[b].total_cmp(&self.times[a]));
-        let curves: Vec<(f64, Segments)> = order
-            .iter()
-            .map(|&k| {
-                let tk = self.times[k];
-                let pts = self.values[k].iter().map(|v| tk + scale * v);
-                (tk, segments(self.x.iter().copied().zip(pts)))
-            })
-            .collect();
-        let pts = || curves.iter().flat_map(|c| c.1.iter().flatten());
-        let x = range(pts().map(|p| p.0)).ok_or_else(|| fail("no finite data".into()))?;
-        let mut y = range(pts().map(|p| p.1)).ok_or_else(|| fail("no finite data".into()))?;
-        if !self.supports.is_empty() {
-            // room for the support marks under the first curve
-            y.0 -= 0.04 * (y.1 - y.0);
-        }
-        let fig = Falls {
-            plot: self,
-            curves,
-            x,
-            y,
-            bar,
-            fmax,
-        };
-        save(stem, &fig)
-    }
-}
-
-/// A checked [`Waterfall`]: curves back to front, each with its time.
-struct Falls<'p, 'a> {
-    plot: &'p Waterfall<'a>,
-    curves: Vec<(f64, Segments)>,
-    x: (f64, f64),
-    y: (f64, f64),
-    bar: f64,
-    fmax: f64,
-}
-
-impl Figure for Falls<'_, '_> {
-    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String> {
-        let p = self.plot;
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = axes(&root, p.title, self.x, self.y, 110)?;
-        mesh(&mut chart, (p.x_label, p.t_label), self.x, self.y, false)?;
-        let line = RGBColor(20, 40, 90).stroke_width(2);
-        for (t, segs) in &self.curves {
-            // White area below each curve hides the parts of later curves behind it.
-            let floor = t - self.bar;
-            chart
-                .draw_series(segs.iter().filter(|s| s.len() > 1).map(|s| {
-                    let (a, b) = (s[0].0, s[s.len() - 1].0);
-                    let mut poly = s.clone();
-                    poly.extend([(b, floor.max(self.y.0)), (a, floor.max(self.y.0))]);
-                    Polygon::new(poly, WHITE.filled())
-                }))
-                .map_err(|e| e.to_string())?;
-            chart
-                .draw_series(segs.iter().map(|s| stroke(s.clone(), 0, line)))
-                .map_err(|e| e.to_string())?;
-        }
-        // Supports: a faint line through the curves and a triangle under them.
-        let (xs, ys) = (self.x.1 - self.x.0, self.y.1 - self.y.0);
-        for &xp in p
-            .supports
-            .iter()
-            .filter(|x| (self.x.0..=self.x.1).contains(*x))
-        {
-            let grey = RGBColor(150, 150, 150).stroke_width(1);
-            chart
-                .draw_series(std::iter::once(DashedPathElement::new(
-                    vec![(xp, self.y.0), (xp, self.y.1)],
-                    6,
-                    6,
-                    grey,
-                )))
-                .map_err(|e| e.to_string())?;
-            let (w, h) = (0.012 * xs, 0.035 * ys);
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    vec![(xp, self.y.0 + h), (xp - w, self.y.0), (xp + w, self.y.0)],
-                    BLACK.filled(),
-                )))
-                .map_err(|e| e.to_string())?;
-        }
-        // Scale bar in the right margin: its length is the peak |f|.
-        if self.fmax > 0.0 {
-            let mid = 0.5 * (self.y.0 + self.y.1);
-            let (px, y0) = chart.backend_coord(&(self.x.1, mid - 0.5 * self.bar));
-            let (_, y1) = chart.backend_coord(&(self.x.1, mid + 0.5 * self.bar));
-            let bx = px + 30;
-            let black = BLACK.stroke_width(2);
-            for seg in [
-                [(bx, y0), (bx, y1)],
-                [(bx - 6, y0), (bx + 6, y0)],
-                [(bx - 6, y1), (bx + 6, y1)],
-            ] {
-                root.draw(&PathElement::new(seg.to_vec(), black))
-                    .map_err(|e| e.to_string())?;
-            }
-            let text = format!("{}: bar = {}", p.value_label, number(self.fmax));
-            let style = TextStyle::from((FONT, 22).into_font())
-                .transform(FontTransform::Rotate90)
-                .pos(Pos::new(HPos::Center, VPos::Center));
-            root.draw(&Text::new(text, (bx + 30, (y0 + y1) / 2), style))
-                .map_err(|e| e.to_string())?;
-        }
-        root.present().map_err(|e| e.to_string())
-    }
-}
-
 /// Builds the chart frame: caption, label areas and the coordinate ranges.
-fn axes<'a, DB: DrawingBackend>(
+pub(super) fn axes<'a, DB: DrawingBackend>(
     root: &'a DrawingArea<DB, Shift>,
     title: &str,
     x: (f64, f64),
@@ -373,7 +190,7 @@ fn axes<'a, DB: DrawingBackend>(
 
 /// Draws the axes with their descriptions, tick labels and (if `grid`) grid lines; ticks
 /// switch to scientific notation for very small or very large magnitudes.
-fn mesh<DB: DrawingBackend>(
+pub(super) fn mesh<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     desc: (&str, &str),
     x: (f64, f64),
@@ -412,7 +229,7 @@ fn mesh<DB: DrawingBackend>(
 }
 
 /// A path in style `k % 4`: solid, dashed, dotted or long-dashed; a dot for a lone point.
-fn stroke<DB: DrawingBackend, C: Clone + 'static>(
+pub(super) fn stroke<DB: DrawingBackend, C: Clone + 'static>(
     pts: Vec<C>,
     k: usize,
     style: ShapeStyle,
@@ -428,7 +245,7 @@ fn stroke<DB: DrawingBackend, C: Clone + 'static>(
 }
 
 /// Splits a sequence of points into runs of finite points.
-fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Segments {
+pub(super) fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Segments {
     let mut out: Segments = vec![Vec::new()];
     for p in pts {
         match (
@@ -445,7 +262,7 @@ fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Segments {
 }
 
 /// The smallest and largest finite value, if any.
-fn bounds(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+pub(super) fn bounds(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     v.filter(|v| v.is_finite()).fold(None, |r, v| {
         Some(r.map_or((v, v), |(a, b): (f64, f64)| (a.min(v), b.max(v))))
     })
@@ -453,7 +270,7 @@ fn bounds(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 
 /// The range of the finite values widened by 5 % on each side (or by ±10 % / ±1 of the
 /// value if they are all equal); `None` without finite values or if it overflows.
-fn range(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+pub(super) fn range(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = bounds(v)?;
     let (lo, hi) = if hi > lo {
         (lo, hi)
@@ -467,7 +284,7 @@ fn range(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 }
 
 /// A compact, readable number: fixed point for moderate magnitudes, else scientific.
-fn number(v: f64) -> String {
+pub(super) fn number(v: f64) -> String {
     if (1e-3..1e4).contains(&v.abs()) {
         format!("{:.4}", v)
             .trim_end_matches('0')
@@ -525,14 +342,8 @@ impl PlotError {
     }
 }
 
-/// Writes `bytes` under a temporary name, then renames it to `path` (`output::write_atomic`:
-/// a device or FIFO is written through, never replaced).
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    crate::report::output::write_atomic(path, |w| w.write_all(bytes)).map_err(PlotError::Write)
-}
-
 /// Renders `fig` to `<stem>.png` and `<stem>.svg`.
-fn save(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
+pub(super) fn save(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
     let (png, svg) = (with_ext(stem, ".png"), with_ext(stem, ".svg"));
     let fail = |p: &Path, e: String| PlotError::Draw(format!("{}: {e}", p.display()));
     fonts().map_err(|e| fail(&png, e))?;
@@ -549,9 +360,14 @@ fn save(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
             .and_then(|mut w| w.write_image_data(&rgb))
             .map_err(|e| fail(&png, e.to_string()))?;
     }
-    write_atomic(&png, &bytes)?;
+    write(&png, &bytes)?;
     let mut text = String::new();
     fig.draw(SVGBackend::with_string(&mut text, SIZE).into_drawing_area())
         .map_err(|e| fail(&svg, e))?;
-    write_atomic(&svg, text.as_bytes())
+    write(&svg, text.as_bytes())
+}
+
+/// Writes `bytes` to `path` by `output::write_atomic` (the one atomic writer).
+fn write(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    crate::report::output::write_atomic(path, |w| w.write_all(bytes)).map_err(PlotError::Write)
 }

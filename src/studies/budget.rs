@@ -290,7 +290,7 @@ pub fn sweep(
     if figures {
         // a few crossings with histories and snapshots, their data kept as CSV, 30-odd images
         let mut h = sc.clone();
-        h.params.speed = lo.min(crate::report::figures::HISTORY_SPEEDS[0]) / 3.6;
+        h.params.speed = lo.min(crate::studies::figure_runs::HISTORY_SPEEDS[0]) / 3.6;
         let run = crossing(&h, method, true)?;
         e = e.then(Estimate {
             steps: 6.0 * run.steps,

@@ -10,6 +10,8 @@ use crate::fe::modes::{frequency_table, ModeParams};
 use crate::input::case::Case;
 use crate::model::scenario::{BridgeModel, Method, Scenario};
 use crate::results::response::maxima;
+use crate::studies::budget::{self, Estimate};
+use crate::studies::compare::rel_l2;
 
 /// One mesh of the study.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,6 +143,190 @@ pub fn observed_orders_histories(h: &[Vec<f64>], ratio: f64) -> Vec<Option<f64>>
             p.is_finite().then_some(p)
         })
         .collect()
+}
+
+/// The time steps of the study when none are given, s.
+pub const DEFAULT_DTS: [f64; 3] = [0.004, 0.002, 0.001];
+
+/// `--elements`: at least two meshes, each with twice the elements of the last.
+pub fn check_elements(elements: &[usize]) -> Result<()> {
+    if elements.len() < 2 || elements.contains(&0) || elements.windows(2).any(|w| w[1] != 2 * w[0])
+    {
+        return Err(VbiError::Usage(format!("--elements {elements:?}: expected at least two meshes, each with twice the elements of the last")));
+    }
+    Ok(())
+}
+
+/// `--dt`: none, or at least two positive steps, each half the last.
+pub fn check_dts(dts: &[f64]) -> Result<()> {
+    if !dts.is_empty()
+        && (dts.len() < 2
+            || dts
+                .iter()
+                .any(|&d| !(d.is_finite() && d > 0.0) || d.is_nan())
+            || dts
+                .windows(2)
+                .any(|w| (w[1] * 2.0 - w[0]).abs() > 1e-12 * w[0]))
+    {
+        return Err(VbiError::Usage(format!(
+            "--dt {dts:?}: expected at least two positive steps, each half the last (s)"
+        )));
+    }
+    Ok(())
+}
+
+/// The element cap of the case file holds for the refined meshes too.
+pub fn check_element_cap(case: &Case, elements: &[usize]) -> Result<()> {
+    let spans = spans(case);
+    let finest = elements.iter().copied().max().unwrap_or(0);
+    if finest.saturating_mul(spans) > crate::input::case::MAX_ELEMENTS {
+        return Err(VbiError::Usage(format!(
+            "--elements {finest} on {spans} span(s): more than {} elements in all",
+            crate::input::case::MAX_ELEMENTS
+        )));
+    }
+    Ok(())
+}
+
+/// Spans of the case's bridge.
+pub fn spans(case: &Case) -> usize {
+    case.bridge.spans.as_ref().map_or(1, Vec::len)
+}
+
+/// The estimated cost of the study: each mesh's crossing and each time step's (a bridge-only
+/// case: the modes of the finest mesh).
+pub fn estimate(
+    case: &Case,
+    elements: &[usize],
+    dts: &[f64],
+    speed_kmh: Option<f64>,
+) -> Result<Estimate> {
+    let spans = spans(case);
+    let finest = elements.iter().copied().max().unwrap_or(0);
+    if case.vehicle_model.is_none() {
+        return Ok(Estimate {
+            memory: 2000.0 * (finest * spans) as f64,
+            ..Default::default()
+        });
+    }
+    let sc = Scenario::from_case(case, speed_kmh)?;
+    let base = case.bridge.elements_per_span.unwrap_or(1).max(1) as usize;
+    let mut est = Estimate::default();
+    for &n in elements {
+        est = est.then(budget::refined_crossing(&sc, n, spans, sc.params.dt)?);
+    }
+    for &dt in dts {
+        est = est.then(budget::refined_crossing(&sc, base, spans, dt)?);
+    }
+    Ok(est)
+}
+
+/// One quantity of the mesh study: its values, errors and observed orders per mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshQuantity {
+    /// the column name, unit included (`frequency_1_hz`)
+    pub name: String,
+    /// the name without its unit (`frequency_1`)
+    pub stem: String,
+    pub values: Vec<f64>,
+    /// relative error against the closed form, or else the finest mesh
+    pub errors: Vec<f64>,
+    /// "closed form" or "finest mesh"
+    pub against: &'static str,
+    /// from three successive meshes (refinement ratio 2)
+    pub orders: Vec<Option<f64>>,
+}
+
+impl MeshQuantity {
+    /// (log10 elements per span, log10 relative error) where the error is above zero.
+    pub fn curve(&self, rows: &[MeshRow]) -> (Vec<f64>, Vec<f64>) {
+        rows.iter()
+            .zip(&self.errors)
+            .filter(|(_, e)| **e > 0.0)
+            .map(|(r, e)| ((r.elements_per_span as f64).log10(), e.log10()))
+            .unzip()
+    }
+}
+
+/// Frequencies 1–3 (against their closed forms where they exist), y_maxmax and m_maxmax
+/// (against the finest mesh); a quantity that is NaN on every mesh is left out.
+pub fn mesh_quantities(rows: &[MeshRow]) -> Vec<MeshQuantity> {
+    let col = |f: &dyn Fn(&MeshRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    let mut all: Vec<(String, Vec<f64>, Option<Vec<f64>>)> = (0..3)
+        .map(|k| {
+            (
+                format!("frequency_{}_hz", k + 1),
+                col(&|r| r.frequency_hz[k]),
+                rows[0].closed_form_hz[k]
+                    .map(|_| col(&|r| r.closed_form_hz[k].unwrap_or(f64::NAN))),
+            )
+        })
+        .collect();
+    all.push(("y_maxmax_m".into(), col(&|r| r.y_maxmax), None));
+    all.push(("m_maxmax_n_m".into(), col(&|r| r.m_maxmax), None));
+    let n_last = rows.len() - 1;
+    all.into_iter()
+        .filter(|(_, v, _)| !v.iter().all(|x| x.is_nan()))
+        .map(|(name, v, exact)| {
+            let stem = name.rsplit_once('_').map_or(name.as_str(), |(a, _)| a);
+            let (errors, against) = match exact {
+                Some(e) => (
+                    v.iter().zip(&e).map(|(a, b)| (a - b).abs() / b).collect(),
+                    "closed form",
+                ),
+                None => (
+                    v.iter()
+                        .map(|a| (a - v[n_last]).abs() / v[n_last].abs())
+                        .collect(),
+                    "finest mesh",
+                ),
+            };
+            MeshQuantity {
+                stem: stem.to_string(),
+                orders: observed_orders(&v, 2.0),
+                name,
+                values: v,
+                errors,
+                against,
+            }
+        })
+        .collect()
+}
+
+/// The time-step study's errors and orders, against the finest step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DtQuantities {
+    pub y_maxmax: Vec<f64>,
+    pub y_orders: Vec<Option<f64>>,
+    /// relative L2 error of each history against the finest step's
+    pub history_errors: Vec<f64>,
+    pub history_orders: Vec<Option<f64>>,
+}
+
+/// Errors and observed orders of the time-step study `rows` (at least one row).
+pub fn dt_quantities(rows: &[DtRow]) -> DtQuantities {
+    let y: Vec<f64> = rows.iter().map(|r| r.y_maxmax).collect();
+    let hist: Vec<Vec<f64>> = rows.iter().map(|r| r.history.clone()).collect();
+    let last = &hist[hist.len() - 1];
+    DtQuantities {
+        y_orders: observed_orders(&y, 2.0),
+        history_orders: observed_orders_histories(&hist, 2.0),
+        history_errors: hist.iter().map(|h| rel_l2(h, last)).collect(),
+        y_maxmax: y,
+    }
+}
+
+impl DtQuantities {
+    /// (log10 dt, log10 history error) of every step but the finest, where the error is above 0.
+    pub fn curve(&self, rows: &[DtRow]) -> (Vec<f64>, Vec<f64>) {
+        let last = rows.len() - 1;
+        rows.iter()
+            .zip(&self.history_errors)
+            .take(last)
+            .filter(|(_, e)| **e > 0.0)
+            .map(|(r, e)| (r.dt.log10(), e.log10()))
+            .unzip()
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,10 @@
 //! Many runs: speed sweeps, convergence studies, the validation suite and resource budgets.
 
 pub mod budget;
+pub mod compare;
 pub mod convergence;
+pub mod crossing;
+pub mod figure_runs;
+pub mod lift_off;
 pub mod sweep;
 pub mod validation;

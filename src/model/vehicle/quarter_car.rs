@@ -21,7 +21,11 @@ impl QuarterCar {
     /// The SQC equivalent of the seed half-car (§5): M2 = ms + mp1 + mp2, M1 = mt1 + mt2,
     /// K2 = k1 + k2, K1 = kt1 + kt2, C2 = c1 + c2, C1 = ct1 + ct2.
     pub fn seed() -> QuarterCar {
-        let h = HalfCar::seed();
+        QuarterCar::equivalent(&HalfCar::seed())
+    }
+
+    /// The SQC equivalent of a half-car, by the sums above.
+    pub fn equivalent(h: &HalfCar) -> QuarterCar {
         QuarterCar {
             m1: h.mt1 + h.mt2,
             m2: h.ms + h.mp1 + h.mp2,

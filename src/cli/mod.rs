@@ -1,0 +1,172 @@
+//! The `vbi` command line: parses arguments, calls the library, prints. No physics here.
+//!
+//! One file per subcommand, each an `Args` struct (its flags) with `run`; a new subcommand is
+//! one file, one variant of [`Command`] and one arm of [`run`].
+
+use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
+use std::process::ExitCode;
+use vbi::{output, Case, Method, Result, VbiError};
+
+/// A line on stdout. A closed pipe (`vbi … | head -1`) silences the rest of the printing and
+/// the run goes on to write its files; any other failure (`> /dev/full`) is an I/O error.
+macro_rules! say {
+    ($($t:tt)*) => { $crate::cli::stdout_line(format_args!($($t)*))? };
+}
+
+/// A line on stderr; a failure to print it is ignored (there is nowhere left to report it).
+macro_rules! note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
+mod comfort;
+mod converge;
+mod modes;
+mod plot;
+mod simulate;
+mod sweep;
+mod validate;
+
+#[derive(Parser)]
+#[command(
+    name = "vbi",
+    version,
+    about = "Vehicle-bridge interaction with Hermite beam finite elements"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Natural frequencies and mode shapes of the bridge, beside closed forms where they exist
+    Modes(modes::Args),
+    /// One crossing of the vehicle over the bridge: histories, envelopes and the seed's maxima
+    Simulate(simulate::Args),
+    /// Run the validation suite: FE, modal and closed-form solutions side by side
+    Validate(validate::Args),
+    /// Mesh (and time-step) convergence: frequencies 1-3, y_maxmax, m_maxmax and observed orders
+    Converge(converge::Args),
+    /// Redraw the figures of a sweep from their data (DIR/figures/*.csv)
+    Plot(plot::Args),
+    /// The seed's critical-speed search: maxima over a speed grid, refined to 0.1 km/h, and figures
+    Sweep(sweep::Args),
+    /// ISO 2631-1 ride comfort of an acceleration history: a_w, MTVV, VDV, crest factor and the
+    /// comfort reactions of Annex C
+    Comfort(comfort::Args),
+}
+
+fn run(command: Command) -> Result<()> {
+    match command {
+        Command::Modes(a) => a.run(),
+        Command::Simulate(a) => a.run(),
+        Command::Validate(a) => a.run(),
+        Command::Converge(a) => a.run(),
+        Command::Plot(a) => a.run(),
+        Command::Sweep(a) => a.run(),
+        Command::Comfort(a) => a.run(),
+    }
+}
+
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Print one line on stdout (the `say!` macro).
+pub fn stdout_line(args: std::fmt::Arguments) -> Result<()> {
+    use std::io::Write;
+    use std::sync::atomic::Ordering;
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    match out
+        .write_fmt(args)
+        .and_then(|()| out.write_all(b"\n"))
+        .and_then(|()| out.flush())
+    {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        r => r.map_err(|e| VbiError::write("<standard output>", e)),
+    }
+}
+
+/// The program: parse, run, report an error in one line with its exit code.
+pub fn main() -> ExitCode {
+    // a panic is a bug in vbi: say so in one line instead of a backtrace
+    std::panic::set_hook(Box::new(|info| {
+        note!("internal error (a bug in vbi, please report it with the case file): {info}");
+    }));
+    // Ctrl-C or SIGTERM: remove this run's temporary files and directories, then stop
+    let _ = ctrlc::set_handler(|| {
+        output::remove_temporaries();
+        note!("interrupted: no output written");
+        std::process::exit(vbi::EXIT_INTERRUPTED);
+    });
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            note!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+/// Print the estimate's warning, or refuse the run.
+fn check_budget(est: vbi::budget::Estimate, what: &str, allow_large: bool) -> Result<()> {
+    if let Some(w) = est.check(what, allow_large)? {
+        note!("warning: {w}");
+    }
+    Ok(())
+}
+
+/// A progress bar of `len` steps on a terminal, hidden otherwise.
+fn progress_bar(len: f64) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(len.clamp(1.0, u64::MAX as f64) as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {percent:>3}% {human_pos}/{human_len} steps, {elapsed} (eta {eta})",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+/// The title or file name of a case, control characters escaped for the terminal.
+fn case_name(case: &Case) -> String {
+    vbi::diagnostics::printable(case.title.as_deref().unwrap_or(&case.source.name()))
+}
+
+/// `--method` and `--modes`.
+fn parse_method(method: &str, modes: Option<usize>) -> Result<Method> {
+    match method {
+        "fe" => {
+            if let Some(n) = modes {
+                eprintln!("warning: --modes {n} is ignored with --method fe (it sets the assumed modes of --method modal)");
+            }
+            Ok(Method::Fe)
+        }
+        "modal" => match modes.unwrap_or(4) {
+            0 => Err(VbiError::Usage("--modes must be at least 1".into())),
+            modes => Ok(Method::Modal { modes }),
+        },
+        other => Err(VbiError::Usage(format!(
+            "--method {other}: expected fe or modal"
+        ))),
+    }
+}

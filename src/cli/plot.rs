@@ -1,0 +1,22 @@
+//! `vbi plot DIR`: redraw a sweep's figures from their data.
+
+use std::path::PathBuf;
+use vbi::Result;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// a `vbi sweep` output directory
+    dir: PathBuf,
+}
+
+impl Args {
+    pub fn run(self) -> Result<()> {
+        let dir = self.dir;
+        let figs = vbi::figures::load(&dir.join("figures"))?;
+        for f in &figs {
+            f.draw(&dir)?;
+        }
+        say!("redrew {} figures in {}", figs.len(), dir.display());
+        Ok(())
+    }
+}

@@ -1,0 +1,96 @@
+//! `vbi simulate`: one crossing, its files, its maxima and dynamic amplification factors.
+
+use std::path::PathBuf;
+use vbi::{output, Case, Result, Scenario};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// case file (TOML); default: the seed bridge and half-car at 72 km/h
+    case: Option<PathBuf>,
+    /// vehicle speed, km/h (overrides run.speed_kmh)
+    #[arg(long)]
+    speed: Option<f64>,
+    /// output directory for history.csv, envelope.csv, summary.json
+    #[arg(long, default_value = "out/simulate")]
+    out: PathBuf,
+    /// fe (finite elements, Newmark) or modal (the seed's Galerkin method)
+    #[arg(long, default_value = "fe")]
+    method: String,
+    /// number of assumed modes for --method modal (default 4, as the seed)
+    #[arg(long)]
+    modes: Option<usize>,
+    /// replace an existing output directory of vbi's files
+    #[arg(long)]
+    force: bool,
+    /// run even when the estimated memory, output or time is beyond the limits
+    #[arg(long)]
+    allow_large: bool,
+}
+
+impl Args {
+    pub fn run(self) -> Result<()> {
+        let method = super::parse_method(&self.method, self.modes)?;
+        let case = Case::load_or_seed(self.case.as_deref())?;
+        let sc = Scenario::from_case(&case, self.speed)?;
+        for w in &sc.warnings {
+            note!("warning: {w}");
+        }
+        let est = vbi::budget::crossing(&sc, method, true)?;
+        super::check_budget(est, "this crossing", self.allow_large)?;
+        let dir = output::OutputDir::create(&self.out, self.force, &case.input_files())?;
+        let start = std::time::Instant::now();
+        let bar = super::progress_bar(est.steps);
+        let tick = bar.clone();
+        let res = vbi::with_hook(move |n| tick.inc(n), || sc.run_with(method));
+        bar.finish_and_clear();
+        let res = res?;
+        let elapsed = start.elapsed();
+        let speed_kmh = sc.params.speed * 3.6;
+        let statics = vbi::crossing::quasi_static_maxima(&sc)?;
+        output::write_all_atomic(&output::run_files(
+            dir.path(),
+            speed_kmh,
+            &res,
+            Some(statics),
+        ))?;
+        dir.commit()?;
+        let mx = vbi::response::maxima(&res);
+        say!(
+            "{} at {speed_kmh} km/h on {}, {}: {} elements, dt = {} s, {} steps in {:.3} s",
+            sc.vehicle.name(),
+            super::case_name(&case),
+            method.name(),
+            sc.bridge.mesh.element_count(),
+            sc.params.dt,
+            res.times.len() - 1,
+            elapsed.as_secs_f64()
+        );
+        say!("last axle leaves at t = {:.4} s", res.t_exit);
+        let (d, m) = (mx.deflection, mx.moment);
+        say!(
+            "y_maxmax = {:.6e} m at x = {} m, t = {:.4} s (c.g. at {:.3} m)",
+            d.value,
+            d.x,
+            d.t,
+            d.x_cg
+        );
+        say!(
+            "M_maxmax = {:.6e} N m at x = {} m, t = {:.4} s (c.g. at {:.3} m)",
+            m.value,
+            m.x,
+            m.t,
+            m.x_cg
+        );
+        let daf = vbi::crossing::daf(&mx, statics);
+        say!(
+            "DAF (dynamic / quasi-static maxima): deflection {:.4}, moment {:.4}",
+            daf.0,
+            daf.1
+        );
+        if let Some(c) = res.contact_loss {
+            note!("warning: tyre {} would leave the road (tensile contact force) first at t = {:.4} s, x = {:.3} m", c.axle + 1, c.t, c.x);
+        }
+        say!("wrote {}", self.out.display());
+        Ok(())
+    }
+}

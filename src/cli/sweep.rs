@@ -1,0 +1,177 @@
+//! `vbi sweep`: the critical-speed search, its files and the seed's figures.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use vbi::{output, Case, Critical, RangeEnd, Result, Scenario, SweepParams};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// case file (TOML); default: the seed bridge and half-car
+    case: Option<PathBuf>,
+    /// lowest speed, km/h
+    #[arg(long, default_value_t = 40.0)]
+    from: f64,
+    /// highest speed, km/h
+    #[arg(long, default_value_t = 120.0)]
+    to: f64,
+    /// grid step, km/h
+    #[arg(long, default_value_t = 1.0)]
+    step: f64,
+    /// fe or modal
+    #[arg(long, default_value = "fe")]
+    method: String,
+    /// assumed modes for --method modal (default 4, as the seed)
+    #[arg(long)]
+    modes: Option<usize>,
+    /// output directory for sweep.csv, summary.json and the figures
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+    /// speeds of the time-history figures, km/h, comma separated [default: the seed's
+    /// 56,72,88 when the range covers them, else the range's quarter points]
+    #[arg(long, value_delimiter = ',')]
+    history_speeds: Vec<f64>,
+    /// skip the figures
+    #[arg(long)]
+    no_plots: bool,
+    /// replace an existing output directory of vbi's files
+    #[arg(long)]
+    force: bool,
+    /// run even when the estimated memory, output or time is beyond the limits
+    #[arg(long)]
+    allow_large: bool,
+}
+
+impl Args {
+    pub fn run(self) -> Result<()> {
+        let params = SweepParams {
+            from_kmh: self.from,
+            to_kmh: self.to,
+            step_kmh: self.step,
+            ..Default::default()
+        };
+        vbi::figures::check_history_speeds(&self.history_speeds)?;
+        let method = super::parse_method(&self.method, self.modes)?;
+        let history = (!self.history_speeds.is_empty()).then_some(self.history_speeds);
+        let no_plots = self.no_plots;
+        params.validate()?;
+        let case = Case::load_or_seed(self.case.as_deref())?;
+        let sc = Scenario::from_case(&case, None)?;
+        for w in &sc.warnings {
+            note!("warning: {w}");
+        }
+        let speeds = params.speeds();
+        let threads = rayon::current_num_threads();
+        let est = vbi::budget::sweep(&sc, method, &speeds, threads, !no_plots)?;
+        super::check_budget(est, "this sweep", self.allow_large)?;
+        let dir = output::OutputDir::create(&self.out, self.force, &case.input_files())?;
+        let start = std::time::Instant::now();
+        let n = speeds.len() as u64;
+        let bar = if std::io::stderr().is_terminal() {
+            indicatif::ProgressBar::new(n)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        let res = vbi::sweep(&sc, method, &params, &|| bar.inc(1))?;
+        bar.finish_and_clear();
+        output::write_all_atomic(&output::sweep_files(dir.path(), &method.name(), &res))?;
+        let speeds = vbi::figures::figure_speeds(&res, history.as_deref());
+        let figures = if no_plots {
+            vec![]
+        } else {
+            let figs = vbi::figures::sweep_figures(&sc, method, &res, &speeds)?;
+            output::write_all_atomic(&vbi::figures::data_files(
+                &dir.path().join("figures"),
+                &figs,
+            ))?;
+            use rayon::prelude::*;
+            figs.par_iter()
+                .map(|f| f.draw(dir.path()))
+                .collect::<Result<Vec<_>>>()?
+        };
+        dir.commit()?;
+        let (d, m) = (res.deflection, res.moment);
+        let end_note = |c: &Critical| {
+            c.at_range_end.map_or(String::new(), |e| {
+                format!(" (at the {} end of the range)", e.name())
+            })
+        };
+        say!(
+            "{} over {}..{} km/h (step {}), {}: {} runs in {:.2} s",
+            sc.vehicle.name(),
+            params.from_kmh,
+            params.to_kmh,
+            params.step_kmh,
+            method.name(),
+            res.runs,
+            start.elapsed().as_secs_f64()
+        );
+        say!(
+            "critical speed for deflection: {:.1} km/h{}  y_maxmax = {:.6e} m at x = {} m, t = {:.4} s, c.g. at {:.3} m",
+            d.speed_kmh, end_note(&d), d.at.deflection.value, d.at.deflection.x, d.at.deflection.t, d.at.deflection.x_cg
+        );
+        say!(
+            "critical speed for moment:     {:.1} km/h{}  M_maxmax = {:.6e} N m at x = {} m, t = {:.4} s, c.g. at {:.3} m",
+            m.speed_kmh, end_note(&m), m.at.moment.value, m.at.moment.x, m.at.moment.t, m.at.moment.x_cg
+        );
+        warn_range_ends(&d, &m);
+        if !no_plots {
+            let list = |v: &[f64]| {
+                v.iter()
+                    .map(|x| format!("{x}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            println!(
+                "figures: histories at {} km/h, waterfalls at {} km/h (deflection), {} km/h (moment) and {} km/h",
+                list(&speeds.history),
+                speeds.critical_deflection,
+                speeds.critical_moment,
+                speeds.non_critical
+            );
+        }
+        warn_lift_off(&res);
+        say!("wrote {} ({} figures)", self.out.display(), figures.len());
+        Ok(())
+    }
+}
+
+/// A critical speed at an end of the range bounds it rather than locating it.
+fn warn_range_ends(d: &Critical, m: &Critical) {
+    for (what, c) in [("deflection", d), ("moment", m)] {
+        if let Some(e) = c.at_range_end {
+            let flag = match e {
+                RangeEnd::Lower => "--from",
+                RangeEnd::Upper => "--to",
+            };
+            eprintln!(
+                "warning: the largest {what} is at the {} end of the range ({:.1} km/h): it bounds the critical speed rather than locating it; widen the range ({flag})",
+                e.name(),
+                c.speed_kmh
+            );
+        }
+    }
+}
+
+/// The speeds at which a tyre would leave the road, as ranges of neighbouring grid speeds.
+fn warn_lift_off(res: &vbi::SweepResult) {
+    let lift = vbi::lift_off::lift_off(&res.points);
+    if lift.count > 0 {
+        let list: Vec<String> = lift
+            .ranges
+            .iter()
+            .map(|&(a, b)| {
+                if a == b {
+                    format!("{a}")
+                } else {
+                    format!("{a}-{b}")
+                }
+            })
+            .collect();
+        note!(
+            "warning: a tyre would leave the road (tensile contact force) at {} of {} speeds ({} km/h); the model keeps it in contact, so those maxima are suspect (tyre_lift_off_t_s in sweep.csv)",
+            lift.count,
+            res.points.len(),
+            list.join(", ")
+        );
+    }
+}

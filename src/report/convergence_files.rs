@@ -1,0 +1,115 @@
+//! The files of `vbi converge`: mesh.csv, dt.csv and the log-log convergence plots.
+
+use crate::error::Result;
+use crate::report::output::csv_bytes;
+use crate::report::plot::{LinePlot, Series};
+use crate::studies::convergence::{DtQuantities, DtRow, MeshQuantity, MeshRow};
+use std::path::Path;
+
+/// An observed order as a CSV cell (empty where there is none).
+fn order_cell(p: Option<f64>) -> String {
+    p.map_or(String::new(), |p| format!("{p:.3}"))
+}
+
+/// `mesh.csv`: elements per span, DOFs, then value, relative error and observed order of each
+/// quantity.
+pub fn mesh_csv(rows: &[MeshRow], quantities: &[MeshQuantity]) -> Vec<u8> {
+    let mut header = vec!["elements_per_span".to_string(), "dofs".to_string()];
+    for q in quantities {
+        header.push(q.name.clone());
+        header.push(format!("{}_relative_error", q.stem));
+        header.push(format!("{}_observed_order", q.stem));
+    }
+    let table = rows.iter().enumerate().map(|(i, r)| {
+        let mut row = vec![r.elements_per_span.to_string(), r.dofs.to_string()];
+        for q in quantities {
+            row.push(format!("{:.12e}", q.values[i]));
+            row.push(format!("{:.6e}", q.errors[i]));
+            row.push(order_cell(q.orders[i]));
+        }
+        row
+    });
+    csv_bytes(&header, table)
+}
+
+/// `dt.csv`: each time step's y_maxmax and history error with their observed orders.
+pub fn dt_csv(rows: &[DtRow], q: &DtQuantities) -> Vec<u8> {
+    let header = [
+        "dt_s",
+        "y_maxmax_m",
+        "y_maxmax_observed_order",
+        "history_relative_error",
+        "history_observed_order",
+    ]
+    .map(String::from);
+    let table = rows.iter().enumerate().map(|(i, r)| {
+        vec![
+            format!("{}", r.dt),
+            format!("{:.12e}", q.y_maxmax[i]),
+            order_cell(q.y_orders[i]),
+            format!("{:.6e}", q.history_errors[i]),
+            order_cell(q.history_orders[i]),
+        ]
+    });
+    csv_bytes(&header, table)
+}
+
+/// One log-log plot of (label, x, y) curves at `dir/name` (.png and .svg).
+fn plot(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    x_label: &str,
+    curves: &[(String, Vec<f64>, Vec<f64>)],
+) -> Result<()> {
+    let p = LinePlot {
+        title,
+        x_label,
+        y_label: "log10 relative error",
+        series: curves
+            .iter()
+            .map(|(l, x, y)| Series { label: l, x, y })
+            .collect(),
+        y_range: None,
+    };
+    p.write(&dir.join(name))
+        .map_err(|e| e.into_error(&format!("plot {name}")))
+}
+
+/// `mesh_convergence`: each quantity's error against the elements per span (none without
+/// curves).
+pub fn mesh_plot(dir: &Path, rows: &[MeshRow], quantities: &[MeshQuantity]) -> Result<()> {
+    let curves: Vec<(String, Vec<f64>, Vec<f64>)> = quantities
+        .iter()
+        .map(|q| {
+            let (x, y) = q.curve(rows);
+            (q.stem.clone(), x, y)
+        })
+        .collect();
+    if curves.is_empty() {
+        return Ok(());
+    }
+    plot(
+        dir,
+        "mesh_convergence",
+        "Mesh convergence",
+        "log10 elements per span",
+        &curves,
+    )
+}
+
+/// `dt_convergence`: the history error of the probe `probe` against the time step (none
+/// without points).
+pub fn dt_plot(dir: &Path, rows: &[DtRow], q: &DtQuantities, probe: &str) -> Result<()> {
+    let (x, y) = q.curve(rows);
+    if x.is_empty() {
+        return Ok(());
+    }
+    plot(
+        dir,
+        "dt_convergence",
+        "Time-step convergence (Newmark average acceleration)",
+        "log10 dt (s)",
+        &[(probe.to_string(), x, y)],
+    )
+}

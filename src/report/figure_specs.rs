@@ -1,0 +1,488 @@
+//! The seed's figures as a table of specs, filled from a sweep and the figures' runs
+//! (`studies::figure_runs`). The order of the specs is the order of `figures.json`.
+
+use crate::model::mesh::Mesh;
+use crate::report::figures::Figure;
+use crate::results::response::Maxima;
+use crate::results::run_result::RunResult;
+use crate::studies::figure_runs::{FigureRuns, FigureSpeeds};
+use crate::studies::sweep::{Critical, SweepResult};
+
+/// (label, x, y) per series.
+type Lines = Vec<(String, Vec<f64>, Vec<f64>)>;
+
+/// A curve of one history run against time.
+#[derive(Clone, Copy)]
+enum Curve {
+    /// the deflection at the (midspan) probe
+    Probe,
+    /// the vehicle DOF of this name
+    Dof(&'static str),
+    /// the vertical acceleration of the seat of this name
+    Seat(&'static str),
+    /// max |y| over x at each instant, and where
+    MaxDeflection,
+    MaxDeflectionAt,
+    /// max |M| over x at each instant, and where
+    MaxMoment,
+    MaxMomentAt,
+}
+
+impl Curve {
+    /// The curve of `r`, or none when the run has no such DOF or seat.
+    fn of(self, r: &RunResult) -> Option<Vec<f64>> {
+        let first = |v: &[(f64, f64)]| v.iter().map(|p| p.0).collect();
+        let second = |v: &[(f64, f64)]| v.iter().map(|p| p.1).collect();
+        Some(match self {
+            Curve::Probe => r.probe_deflection[0].clone(),
+            Curve::Dof(name) => {
+                let k = r.vehicle_names.iter().position(|n| n == name)?;
+                r.vehicle[k].clone()
+            }
+            Curve::Seat(name) => {
+                let c = r.comfort_points.iter().find(|c| c.name == name)?;
+                r.vehicle_acceleration[c.dof].clone()
+            }
+            Curve::MaxDeflection => first(&r.deflection_max_x),
+            Curve::MaxDeflectionAt => second(&r.deflection_max_x),
+            Curve::MaxMoment => first(&r.moment_max_x),
+            Curve::MaxMomentAt => second(&r.moment_max_x),
+        })
+    }
+}
+
+/// A line figure of one curve per history speed: name, title, y label, curve, and whether the
+/// y axis is the deck (a location).
+type HistorySpec = (&'static str, &'static str, &'static str, Curve, bool);
+
+const BOUNCE: &str = "bounce (m)";
+const ACCELERATION: &str = "acceleration (m/s2)";
+
+/// Figs. 3–8, then 21–22: midspan deflection, the vehicle's DOFs, the seats' accelerations.
+const HISTORIES: [HistorySpec; 8] = [
+    (
+        "fig03_midspan_deflection",
+        "Midspan deflection (seed Fig. 3)",
+        "deflection (m)",
+        Curve::Probe,
+        false,
+    ),
+    (
+        "fig04_body_bounce",
+        "Body bounce (seed Fig. 4)",
+        BOUNCE,
+        Curve::Dof("body_bounce_m"),
+        false,
+    ),
+    (
+        "fig05_driver_bounce",
+        "Driver bounce (seed Fig. 5)",
+        BOUNCE,
+        Curve::Dof("driver_bounce_m"),
+        false,
+    ),
+    (
+        "fig06_passenger_bounce",
+        "Passenger bounce (seed Fig. 6)",
+        BOUNCE,
+        Curve::Dof("passenger_bounce_m"),
+        false,
+    ),
+    (
+        "fig07_front_axle_bounce",
+        "Front axle bounce (seed Fig. 7)",
+        BOUNCE,
+        Curve::Dof("front_axle_bounce_m"),
+        false,
+    ),
+    (
+        "fig08_rear_axle_bounce",
+        "Rear axle bounce (seed Fig. 8)",
+        BOUNCE,
+        Curve::Dof("rear_axle_bounce_m"),
+        false,
+    ),
+    (
+        "fig21_driver_acceleration",
+        "Driver seat vertical acceleration",
+        ACCELERATION,
+        Curve::Seat("driver"),
+        false,
+    ),
+    (
+        "fig22_passenger_acceleration",
+        "Passenger seat vertical acceleration",
+        ACCELERATION,
+        Curve::Seat("passenger"),
+        false,
+    ),
+];
+
+/// Figs. 11–12: the maxima over x at each instant, and where.
+const OVER_X: [HistorySpec; 4] = [
+    (
+        "fig11a_max_deflection_over_x",
+        "Maximum deflection over the bridge at each instant (seed Fig. 11a)",
+        "max |y| (m)",
+        Curve::MaxDeflection,
+        false,
+    ),
+    (
+        "fig11b_max_deflection_location",
+        "Location of the maximum deflection (seed Fig. 11b)",
+        "x (m)",
+        Curve::MaxDeflectionAt,
+        true,
+    ),
+    (
+        "fig12a_max_moment_over_x",
+        "Maximum bending moment over the bridge at each instant (seed Fig. 12a)",
+        "max |M| (N m)",
+        Curve::MaxMoment,
+        false,
+    ),
+    (
+        "fig12b_max_moment_location",
+        "Location of the maximum bending moment (seed Fig. 12b)",
+        "x (m)",
+        Curve::MaxMomentAt,
+        true,
+    ),
+];
+
+/// A figure against speed: name, title, y label, the maxima shown (label, field), whether the
+/// critical mark is the moment's, and whether the y axis is the deck.
+type SpeedSpec = (
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static [(&'static str, fn(&Maxima) -> f64)],
+    bool,
+    bool,
+);
+
+/// Figs. 14–15: maxima against speed and where they occur.
+const AGAINST_SPEED: [SpeedSpec; 4] = [
+    (
+        "fig14a_y_maxmax_vs_speed",
+        "Maximum dynamic deflection against speed (seed Fig. 14a)",
+        "y_maxmax (m)",
+        &[("y_maxmax", |m| m.deflection.value)],
+        false,
+        false,
+    ),
+    (
+        "fig14b_deflection_location_vs_speed",
+        "Where the maximum deflection occurs (seed Fig. 14b)",
+        "x (m)",
+        &[
+            ("x_maxmax", |m| m.deflection.x),
+            ("vehicle c.g. then", |m| m.deflection.x_cg),
+        ],
+        false,
+        true,
+    ),
+    (
+        "fig15a_m_maxmax_vs_speed",
+        "Maximum bending moment against speed (seed Fig. 15a)",
+        "M_maxmax (N m)",
+        &[("M_maxmax", |m| m.moment.value)],
+        true,
+        false,
+    ),
+    (
+        "fig15b_moment_location_vs_speed",
+        "Where the maximum bending moment occurs (seed Fig. 15b)",
+        "x (m)",
+        &[
+            ("x of M_maxmax", |m| m.moment.x),
+            ("vehicle c.g. then", |m| m.moment.x_cg),
+        ],
+        true,
+        true,
+    ),
+];
+
+/// The bounds of ISO 2631-1 Annex C's comfort bands, m/s².
+const COMFORT_BANDS: [f64; 9] = [0.315, 0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5];
+
+fn label(v: f64) -> String {
+    format!("V = {v} km/h")
+}
+
+fn line(
+    name: &str,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: Lines,
+    y: Option<(f64, f64)>,
+) -> Figure {
+    let mut f = Figure::line(name, title, x_label, y_label, series);
+    f.y_range = y;
+    f
+}
+
+/// The figures of one curve per history speed, for the specs whose curve the runs have.
+fn histories(
+    specs: &[HistorySpec],
+    runs: &[RunResult],
+    speeds: &[f64],
+    deck: Option<(f64, f64)>,
+) -> Vec<Figure> {
+    specs
+        .iter()
+        .filter(|s| s.3.of(&runs[0]).is_some())
+        .map(|&(name, title, yl, curve, on_deck)| {
+            let series = runs
+                .iter()
+                .zip(speeds)
+                .map(|(r, &v)| (label(v), r.times.clone(), curve.of(r).unwrap_or_default()))
+                .collect();
+            line(
+                name,
+                title,
+                "time (s)",
+                yl,
+                series,
+                if on_deck { deck } else { None },
+            )
+        })
+        .collect()
+}
+
+/// Figs. 9–10: the SQC against the half-car at the SQC speed.
+fn sqc_figures(q: &RunResult, h: &RunResult, v: f64) -> [Figure; 2] {
+    let t = |r: &RunResult| r.times.clone();
+    [
+        line(
+            "fig09_sqc_vs_half_car_deflection",
+            &format!("Midspan deflection at {v} km/h: SQC and half-car (seed Fig. 9)"),
+            "time (s)",
+            "deflection (m)",
+            vec![
+                ("SQC".into(), t(q), q.probe_deflection[0].clone()),
+                ("half-car".into(), t(h), h.probe_deflection[0].clone()),
+            ],
+            None,
+        ),
+        line(
+            "fig10_sqc_vs_half_car_body",
+            &format!("Body bounce at {v} km/h: SQC sprung mass and half-car body (seed Fig. 10)"),
+            "time (s)",
+            "bounce (m)",
+            vec![
+                ("SQC".into(), t(q), q.vehicle[1].clone()),
+                ("half-car".into(), t(h), h.vehicle[0].clone()),
+            ],
+            None,
+        ),
+    ]
+}
+
+/// Fig. 13: where the maxima of deflection and moment are at one speed.
+fn locations(r: &RunResult, v: f64, deck: Option<(f64, f64)>) -> Figure {
+    let at = |c: Curve| c.of(r).unwrap_or_default();
+    line(
+        &format!("fig13_locations_{v}kmh"),
+        &format!("Locations of the maximum deflection and moment at {v} km/h (seed Fig. 13)"),
+        "time (s)",
+        "x (m)",
+        vec![
+            (
+                "deflection".into(),
+                r.times.clone(),
+                at(Curve::MaxDeflectionAt),
+            ),
+            (
+                "bending moment".into(),
+                r.times.clone(),
+                at(Curve::MaxMomentAt),
+            ),
+        ],
+        deck,
+    )
+}
+
+/// Figs. 14–15, from the grid and refinement runs, the critical speed marked by a vertical line
+/// up to its maximum (the value figures) or across the deck (the location figures).
+fn against_speed(sweep: &SweepResult, mesh: &Mesh, deck: Option<(f64, f64)>) -> Vec<Figure> {
+    let all = sweep.all_points();
+    let v: Vec<f64> = all.iter().map(|p| p.speed_kmh).collect();
+    let mark = |c: &Critical, lo: f64, hi: f64| {
+        let end = if c.at_range_end.is_some() {
+            ", at the range end"
+        } else {
+            ""
+        };
+        (
+            format!("critical speed {:.1} km/h{end}", c.speed_kmh),
+            vec![c.speed_kmh, c.speed_kmh],
+            vec![lo, hi],
+        )
+    };
+    AGAINST_SPEED
+        .iter()
+        .map(|&(name, title, yl, fields, moment, on_deck)| {
+            let c = if moment {
+                &sweep.moment
+            } else {
+                &sweep.deflection
+            };
+            let mut series: Lines = fields
+                .iter()
+                .map(|(l, f)| {
+                    (
+                        l.to_string(),
+                        v.clone(),
+                        all.iter().map(|p| f(&p.maxima)).collect(),
+                    )
+                })
+                .collect();
+            let (lo, hi) = if on_deck {
+                (mesh.start(), mesh.end())
+            } else {
+                let low = series[0].2.iter().copied().fold(f64::INFINITY, f64::min);
+                (low, (fields[0].1)(&c.at))
+            };
+            series.push(mark(c, lo, hi));
+            line(
+                name,
+                title,
+                "speed (km/h)",
+                yl,
+                series,
+                if on_deck { deck } else { None },
+            )
+        })
+        .collect()
+}
+
+/// Ride comfort against speed: the seats' ISO 2631-1 a_w on the bridge, with the bounds of
+/// the comfort bands of Annex C as horizontal lines; none without seats.
+fn comfort(sweep: &SweepResult) -> Option<Figure> {
+    let all = sweep.all_points();
+    let seats: Lines = [
+        (
+            "driver",
+            all.iter().map(|p| p.a_w_driver).collect::<Vec<_>>(),
+        ),
+        ("passenger", all.iter().map(|p| p.a_w_passenger).collect()),
+    ]
+    .into_iter()
+    .filter_map(|(name, a)| {
+        let (x, y): (Vec<f64>, Vec<f64>) = all
+            .iter()
+            .zip(&a)
+            .filter_map(|(p, a)| a.map(|a| (p.speed_kmh, a)))
+            .unzip();
+        (!x.is_empty()).then(|| (format!("a_w {name}"), x, y))
+    })
+    .collect();
+    if seats.is_empty() {
+        return None;
+    }
+    let speeds = all.iter().map(|p| p.speed_kmh);
+    let (lo, hi) = (
+        speeds.clone().fold(f64::INFINITY, f64::min),
+        speeds.fold(f64::NEG_INFINITY, f64::max),
+    );
+    let top = seats
+        .iter()
+        .flat_map(|s| s.2.iter().copied())
+        .fold(0.0f64, f64::max);
+    let mut series = seats;
+    for b in COMFORT_BANDS {
+        if b <= 1.5 * top.max(0.315) {
+            series.push((format!("band limit {b} m/s2"), vec![lo, hi], vec![b, b]));
+        }
+    }
+    Some(line(
+        "fig20_comfort_vs_speed",
+        "Seat weighted r.m.s. acceleration on the bridge (ISO 2631-1, Wk)",
+        "speed (km/h)",
+        "a_w (m/s2)",
+        series,
+        None,
+    ))
+}
+
+/// Figs. 16–19: waterfalls of the deflection at its critical speed and of the moment at its
+/// own, then both at a non-critical speed; the scale bar is the run's true peak.
+fn waterfalls(runs: &FigureRuns, speeds: &FigureSpeeds, supports: &[f64]) -> Vec<Figure> {
+    let peak = |env: &[f64]| env.iter().copied().fold(0.0f64, f64::max);
+    let falls = [
+        (
+            &runs.critical_deflection,
+            speeds.critical_deflection,
+            16,
+            ", critical for y",
+        ),
+        (
+            runs.moment_waterfall(),
+            speeds.critical_moment,
+            17,
+            ", critical for M",
+        ),
+        (&runs.non_critical, speeds.non_critical, 18, ""),
+        (&runs.non_critical, speeds.non_critical, 19, ""),
+    ];
+    falls
+        .into_iter()
+        .filter(|(r, ..)| !r.snapshot_times.is_empty())
+        .map(|(r, kmh, fig, which)| {
+            let deflection = fig % 2 == 0;
+            let (what, sym, unit, values, top) = if deflection {
+                (
+                    "deflection",
+                    "y",
+                    "y (m)",
+                    r.snapshot_deflection.clone(),
+                    peak(&r.max_abs_deflection),
+                )
+            } else {
+                (
+                    "bending moment",
+                    "M",
+                    "M (N m)",
+                    r.snapshot_moment.clone(),
+                    peak(&r.max_abs_moment),
+                )
+            };
+            let title = format!("Waterfall of {sym} at {kmh} km/h{which} (seed Fig. {fig})");
+            let name = format!("fig{fig}_waterfall_{}_{kmh}kmh", what.replace(' ', "_"));
+            let mut f = Figure::line(&name, &title, "x (m)", unit, vec![]);
+            f.waterfall = Some((r.nodes.clone(), r.snapshot_times.clone(), values));
+            f.peak = Some(top);
+            f.supports = supports.to_vec();
+            f
+        })
+        .collect()
+}
+
+/// Every figure of a sweep, in the order of `figures.json`.
+pub fn build(
+    mesh: &Mesh,
+    sweep: &SweepResult,
+    speeds: &FigureSpeeds,
+    runs: &FigureRuns,
+) -> Vec<Figure> {
+    let deck = Some((mesh.start(), mesh.end()));
+    let supports: Vec<f64> = mesh
+        .supports
+        .iter()
+        .filter(|(_, s)| s.constrains().iter().any(|c| *c) || s.springs().iter().any(|k| *k > 0.0))
+        .map(|&(n, _)| mesh.nodes[n])
+        .collect();
+    let hist = &runs.history;
+    let mut out = histories(&HISTORIES, hist, &speeds.history, deck);
+    if let (Some(q), Some(h)) = (&runs.sqc, runs.half_car_at_sqc(speeds)) {
+        out.extend(sqc_figures(q, h, speeds.sqc));
+    }
+    out.extend(histories(&OVER_X, hist, &speeds.history, deck));
+    out.push(locations(&hist[0], speeds.history[0], deck));
+    out.extend(against_speed(sweep, mesh, deck));
+    out.extend(comfort(sweep));
+    out.extend(waterfalls(runs, speeds, supports.as_slice()));
+    out
+}

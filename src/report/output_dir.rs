@@ -1,0 +1,236 @@
+//! An output directory written whole (see `output`): filled as a hidden sibling, swapped into
+//! place on success, kept from a second writer by an advisory lock.
+
+use crate::error::{Result, VbiError};
+use crate::report::output::{
+    pid_alive, register, remove_any, remove_stale, restore_stale, sibling, unregister, write_atomic,
+};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Whether a directory entry is something vbi writes into an output directory, so that
+/// `--force` may replace it: CSV, JSON, PNG and SVG files, `figures/`, unfinished temporaries.
+fn written_by_vbi(entry: &std::fs::DirEntry) -> bool {
+    let name = entry.file_name().to_string_lossy().into_owned();
+    let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+    if is_dir {
+        return name == "figures"
+            && std::fs::read_dir(entry.path())
+                .map(|rd| rd.flatten().all(|e| written_by_vbi(&e)))
+                .unwrap_or(false);
+    }
+    [".csv", ".json", ".png", ".svg", ".partial"]
+        .iter()
+        .any(|x| name.ends_with(x))
+        || name.contains(".partial-")
+}
+
+/// An output directory written whole: files go into [`OutputDir::path`] (a hidden sibling of
+/// the target), and [`OutputDir::commit`] swaps it into place. Dropped without a commit (an
+/// error, a panic), it removes its temporary directory and its lock.
+pub struct OutputDir {
+    target: PathBuf,
+    tmp: PathBuf,
+    lock: PathBuf,
+    committed: bool,
+}
+
+impl OutputDir {
+    /// Lock `target` for this process and create the temporary directory. Refuses a target
+    /// that is not a directory, one that holds an input, a non-empty one without `force`, and
+    /// with `force` one holding files vbi does not write; a lock held by a live process is an
+    /// error, a dead one's lock and temporaries are removed.
+    pub fn create(target: &Path, force: bool, inputs: &[PathBuf]) -> Result<OutputDir> {
+        let shown = target.display().to_string();
+        let usage = |m: String| VbiError::Usage(format!("output directory {shown} {m}"));
+        // an absolute target with a plain last component (`--out .` works too)
+        let target = if target.exists() {
+            std::fs::canonicalize(target).map_err(|e| VbiError::write(target, e))?
+        } else {
+            let name = target
+                .file_name()
+                .ok_or_else(|| usage("has no directory name".into()))?;
+            let parent = match target.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p,
+                _ => Path::new("."),
+            };
+            std::fs::create_dir_all(parent).map_err(|e| VbiError::write(parent, e))?;
+            std::fs::canonicalize(parent)
+                .map_err(|e| VbiError::write(parent, e))?
+                .join(name)
+        };
+        let meta = std::fs::metadata(&target).ok();
+        if meta.as_ref().is_some_and(|m| !m.is_dir()) {
+            return Err(usage("exists and is not a directory".into()));
+        }
+        for i in inputs {
+            if let Ok(c) = std::fs::canonicalize(i) {
+                if c.starts_with(&target) {
+                    return Err(usage(format!(
+                        "holds an input of this run ({}): choose another --out",
+                        i.display()
+                    )));
+                }
+            }
+        }
+        let name = target
+            .file_name()
+            .ok_or_else(|| usage("is a file-system root".into()))?
+            .to_string_lossy()
+            .into_owned();
+        let lock = target.with_file_name(format!(".{name}.vbi-lock"));
+        take_lock(&lock, &shown)?;
+        let mut out = OutputDir {
+            tmp: sibling(&target, ".vbi-tmp-"),
+            target,
+            lock,
+            committed: false,
+        };
+        register(&out.lock);
+        let parent = out.target.parent().unwrap_or(Path::new("/")).to_path_buf();
+        // a run that died between the two renames of its commit left the previous output
+        // aside: put it back
+        if !out.target.exists() {
+            restore_stale(&parent, &format!(".{name}.vbi-old-"), &out.target);
+        }
+        remove_stale(
+            &parent,
+            &[format!(".{name}.vbi-tmp-"), format!(".{name}.vbi-old-")],
+        );
+        if std::fs::metadata(&out.target).is_ok() {
+            let entries: Vec<std::fs::DirEntry> = std::fs::read_dir(&out.target)
+                .map_err(|e| VbiError::write(&out.target, e))?
+                .flatten()
+                .collect();
+            if !entries.is_empty() && !force {
+                return Err(usage(
+                    "exists and is not empty: pass --force to replace it, or choose another --out"
+                        .into(),
+                ));
+            }
+            let foreign: Vec<String> = entries
+                .iter()
+                .filter(|e| !written_by_vbi(e))
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect();
+            if !foreign.is_empty() {
+                return Err(usage(format!(
+                    "holds files vbi does not write ({}): --force replaces only a directory of vbi outputs; move them or choose another --out",
+                    foreign.join(", ")
+                )));
+            }
+        }
+        remove_any(&out.tmp);
+        std::fs::create_dir(&out.tmp).map_err(|e| VbiError::write(&out.tmp, e))?;
+        register(&out.tmp);
+        out.committed = false;
+        Ok(out)
+    }
+
+    /// Where the run writes its files until the commit.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// The final directory.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Mark `summary.json` (if any) `"complete": true`, written last, then swap the directory
+    /// into place; an old one is moved aside first and removed after.
+    pub fn commit(mut self) -> Result<()> {
+        let summary = self.tmp.join("summary.json");
+        if summary.exists() {
+            let text = std::fs::read(&summary).map_err(|e| VbiError::write(&summary, e))?;
+            let mut v: serde_json::Value = serde_json::from_slice(&text)
+                .map_err(|e| VbiError::write(&summary, std::io::Error::other(e.to_string())))?;
+            if let Some(o) = v.as_object_mut() {
+                o.insert("complete".into(), serde_json::Value::Bool(true));
+            }
+            let bytes = serde_json::to_vec_pretty(&v).expect("serialising a JSON value");
+            write_atomic(&summary, |w| w.write_all(&bytes))?;
+        }
+        let fail = |e| VbiError::write(&self.target, e);
+        if self.target.exists() {
+            // the old output is not registered: an interrupt between the renames leaves it
+            // aside, and the next run puts it back
+            let old = sibling(&self.target, ".vbi-old-");
+            remove_any(&old);
+            std::fs::rename(&self.target, &old).map_err(fail)?;
+            if let Err(e) = std::fs::rename(&self.tmp, &self.target) {
+                let _ = std::fs::rename(&old, &self.target);
+                return Err(fail(e));
+            }
+            remove_any(&old);
+        } else {
+            std::fs::rename(&self.tmp, &self.target).map_err(fail)?;
+        }
+        self.committed = true;
+        unregister(&self.tmp);
+        Ok(())
+    }
+}
+
+impl Drop for OutputDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            remove_any(&self.tmp);
+            unregister(&self.tmp);
+        }
+        let _ = std::fs::remove_file(&self.lock);
+        unregister(&self.lock);
+    }
+}
+
+/// Create the advisory lock file `lock` holding this pid; a lock of a dead process is removed.
+fn take_lock(lock: &Path, shown: &str) -> Result<()> {
+    for _ in 0..2 {
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(lock)
+        {
+            Ok(mut f) => {
+                return writeln!(f, "{}", std::process::id()).map_err(|e| VbiError::write(lock, e))
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                let holder = std::fs::read_to_string(lock)
+                    .ok()
+                    .and_then(|s| s.trim().parse::<u32>().ok());
+                match holder {
+                    Some(pid) if pid_alive(pid) => {
+                        return Err(VbiError::Usage(format!(
+                            "output directory {shown} is being written by another vbi (pid {pid}, lock file {}): wait for it to finish, or choose another --out",
+                            lock.display()
+                        )))
+                    }
+                    // dead, or not yet written by a process that has just created it
+                    None if lock_is_fresh(lock) => {
+                        return Err(VbiError::Usage(format!(
+                            "output directory {shown} is locked by another vbi (lock file {}): wait for it to finish, or remove the lock file if no vbi is running",
+                            lock.display()
+                        )))
+                    }
+                    _ => {
+                        let _ = std::fs::remove_file(lock);
+                    }
+                }
+            }
+            Err(e) => return Err(VbiError::write(lock, e)),
+        }
+    }
+    Err(VbiError::Usage(format!(
+        "output directory {shown}: could not take the lock {}",
+        lock.display()
+    )))
+}
+
+/// A lock file without a pid younger than a few seconds may still be being written.
+fn lock_is_fresh(lock: &Path) -> bool {
+    std::fs::metadata(lock)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .is_some_and(|age| age.as_secs() < 10)
+}

@@ -1,0 +1,26 @@
+//! What `vbi simulate` reports beside the run: the quasi-static maxima of the crossing and the
+//! dynamic amplification factors (dynamic / quasi-static maxima).
+
+use crate::error::Result;
+use crate::model::scenario::Scenario;
+use crate::results::response::Maxima;
+
+/// The quasi-static (y, M) maxima over the crossing of `sc`: an FE static solve for the axle
+/// loads at each instant (`statics::crossing_maxima`).
+pub fn quasi_static_maxima(sc: &Scenario) -> Result<(f64, f64)> {
+    let sys = sc.bridge.assemble()?;
+    crate::fe::statics::crossing_maxima(
+        &sc.bridge.mesh,
+        &sys,
+        &sc.vehicle.build(sc.params.gravity),
+        &sc.params,
+    )
+}
+
+/// Dynamic amplification factors (deflection, moment): the run's maxima over the quasi-static.
+pub fn daf(maxima: &Maxima, statics: (f64, f64)) -> (f64, f64) {
+    (
+        maxima.deflection.value / statics.0,
+        maxima.moment.value / statics.1,
+    )
+}

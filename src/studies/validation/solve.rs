@@ -1,0 +1,201 @@
+//! The solutions a check compares: FE, modal, Frýba's closed form and the quasi-static
+//! response, each reduced to the quantities of a check.
+
+use crate::error::{Result, VbiError};
+use crate::model::scenario::{Method, Scenario};
+use crate::model::vehicle::Vehicle;
+use crate::reference::analytic::{self, HingedBeam};
+use crate::results::run_result::RunResult;
+
+/// The quantities of one solution.
+pub(super) struct Solved {
+    pub times: Vec<f64>,
+    pub deflection: Vec<f64>,
+    pub moment: Vec<f64>,
+    pub body: Vec<f64>,
+    pub contact: Vec<f64>,
+    pub y_maxmax: f64,
+    pub m_maxmax: f64,
+}
+
+impl Solved {
+    fn from_run(r: &RunResult) -> Solved {
+        let mx = crate::results::response::maxima(r);
+        Solved {
+            times: r.times.clone(),
+            deflection: r.probe_deflection.first().cloned().unwrap_or_default(),
+            moment: r.probe_moment.first().cloned().unwrap_or_default(),
+            body: r.vehicle.first().cloned().unwrap_or_default(),
+            contact: r.contact_force.first().cloned().unwrap_or_default(),
+            y_maxmax: mx.deflection.value,
+            m_maxmax: mx.moment.value,
+        }
+    }
+}
+
+fn modes_of(spec: &str, what: &str) -> Result<usize> {
+    spec.split_once(':')
+        .and_then(|(_, n)| n.parse().ok())
+        .filter(|&n| n > 0)
+        .ok_or_else(|| {
+            VbiError::Usage(format!(
+                "{what} `{spec}`: expected e.g. modal:40 or closed-form:60"
+            ))
+        })
+}
+
+/// Frýba's series for the scenario (moving forces on a uniform hinged single span).
+fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
+    let mesh = &sc.bridge.mesh;
+    let (loads, offsets) = match &sc.vehicle {
+        Vehicle::MovingForce(mf) => (&mf.loads, &mf.offsets),
+        Vehicle::AxleTrain(t) => (&t.loads, &t.offsets),
+        _ => {
+            return Err(VbiError::Usage(
+                "closed-form reference: only for model = \"moving-force\" or \"axle-train\"".into(),
+            ))
+        }
+    };
+    let b = crate::modal::integrator::ModalBasis::for_mesh(mesh, 1)?;
+    if crate::reference::closed_form::SingleSpan::from_ends(mesh.supports[0].1, mesh.supports[1].1)
+        != Some(crate::reference::closed_form::SingleSpan::PinnedPinned)
+    {
+        return Err(VbiError::Usage(
+            "closed-form reference: only for a hinged–hinged span".into(),
+        ));
+    }
+    let beam = HingedBeam {
+        length: b.length,
+        ei: b.ei,
+        mass: b.rho,
+        damping: b.c,
+    };
+    let p = &sc.params;
+    let t_exit =
+        crate::fe::coupled::exit_time(p, b.length + offsets.iter().cloned().fold(0.0, f64::max))?;
+    let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
+    let times: Vec<f64> = (0..=steps).map(|k| k as f64 * p.dt).collect();
+    // Frýba's series runs left to right; the hinged uniform beam is symmetric, so a crossing
+    // from the right is the same series at the mirrored probe
+    let x = match p.direction {
+        crate::model::direction::Direction::LeftToRight => p.probes[0] - mesh.start(),
+        crate::model::direction::Direction::RightToLeft => mesh.end() - p.probes[0],
+    };
+    let defl = |x: f64, t: f64| {
+        analytic::moving_forces_deflection(&beam, loads, offsets, p.speed, modes, x, t)
+    };
+    let mom = |x: f64, t: f64| {
+        analytic::moving_forces_moment(&beam, loads, offsets, p.speed, modes, x, t)
+    };
+    let (mut ym, mut mm) = (0.0f64, 0.0f64);
+    for &t in times.iter().step_by(5) {
+        for &xn in &mesh.nodes {
+            ym = ym.max(defl(xn - mesh.start(), t).abs());
+            mm = mm.max(mom(xn - mesh.start(), t).abs());
+        }
+    }
+    Ok(Solved {
+        deflection: times.iter().map(|&t| defl(x, t)).collect(),
+        moment: times.iter().map(|&t| mom(x, t)).collect(),
+        body: vec![],
+        contact: vec![],
+        y_maxmax: ym,
+        m_maxmax: mm,
+        times,
+    })
+}
+
+/// The quasi-static response: K y = f(axle loads at each instant), one factorisation.
+fn quasi_static(sc: &Scenario) -> Result<Solved> {
+    let mesh = &sc.bridge.mesh;
+    let sys = sc.bridge.assemble()?;
+    let veh = sc.vehicle.build(sc.params.gravity);
+    // refined static solves (statics::StaticSolver), each instant starting from the last
+    let mut solver = crate::fe::statics::StaticSolver::new(mesh, &sys)
+        .map_err(|e| VbiError::Numerical(format!("static reference: {e}")))?;
+    let mut recovery = crate::fe::recovery::Recovery::new(mesh, &sys);
+    let p = &sc.params;
+    let t_exit = crate::fe::coupled::exit_time(p, mesh.length() + veh.length())?;
+    let steps = ((t_exit + p.after_exit) / p.dt - 1e-9).ceil() as usize;
+    let mut out = Solved {
+        times: vec![],
+        deflection: vec![],
+        moment: vec![],
+        body: vec![],
+        contact: vec![],
+        y_maxmax: 0.0,
+        m_maxmax: 0.0,
+    };
+    let n = sys.size();
+    let mut f = vec![0.0; n];
+    let mut u = vec![0.0; n + 1];
+    let nn = mesh.nodes.len();
+    let (mut moment, mut shear) = (vec![0.0; nn], vec![0.0; nn]);
+    let probe_node = mesh
+        .nodes
+        .iter()
+        .position(|&x| (x - p.probes[0]).abs() <= 1e-12 * mesh.length().max(1.0));
+    let mut loads = Vec::new();
+    for k in 0..=steps {
+        let t = k as f64 * p.dt;
+        f.iter_mut().for_each(|v| *v = 0.0);
+        loads.clear();
+        for ax in &veh.axles {
+            let x = p.axle_x(mesh, t, ax.offset);
+            if let Some(loc) = mesh.locate(x) {
+                crate::fe::statics::add_point_load(mesh, &sys, x, -ax.static_load, &mut f);
+                loads.push(crate::fe::recovery::PointLoad {
+                    element: loc.element,
+                    n: crate::fe::element::shape(loc.s, loc.h).n,
+                    force: -ax.static_load,
+                });
+            }
+        }
+        solver.refine(&f, &mut u[..n], 1e-13)?;
+        // moments from element equilibrium, as the FE crossing reports them
+        recovery.nodal(&u, None, &loads, &mut moment, &mut shear);
+        out.times.push(t);
+        out.deflection
+            .push(crate::fe::statics::deflection_at(mesh, &sys, &u, p.probes[0]).unwrap_or(0.0));
+        out.moment.push(match probe_node {
+            Some(i) => moment[i],
+            None => crate::fe::statics::moment_at(mesh, &sys, &u, p.probes[0]).unwrap_or(0.0),
+        });
+        for d in &sys.dofs.node_dofs {
+            out.y_maxmax = out.y_maxmax.max(d[0].map_or(0.0, |i| u[i].abs()));
+        }
+        out.m_maxmax = moment.iter().fold(out.m_maxmax, |a, v| a.max(v.abs()));
+    }
+    Ok(out)
+}
+
+pub(super) fn solve(sc: &Scenario, spec: &str) -> Result<Solved> {
+    match spec {
+        "fe" => Ok(Solved::from_run(&sc.run_with(Method::Fe)?)),
+        "static" => quasi_static(sc),
+        s if s.starts_with("modal:") => Ok(Solved::from_run(&sc.run_with(Method::Modal {
+            modes: modes_of(s, "solution")?,
+        })?)),
+        s if s.starts_with("closed-form:") => closed_form(sc, modes_of(s, "solution")?),
+        other => Err(VbiError::Usage(format!(
+            "solution `{other}`: expected fe, static, modal:N or closed-form:N"
+        ))),
+    }
+}
+
+/// The estimated cost of one solution, refused beyond the limits unless `allow_large`.
+pub(super) fn check_budget(sc: &Scenario, spec: &str, allow_large: bool) -> Result<()> {
+    use crate::studies::budget;
+    let modes = |s: &str| modes_of(s, "solution");
+    let est = match spec {
+        "fe" => budget::crossing(sc, Method::Fe, false)?,
+        "static" => budget::quasi_static(sc)?,
+        s if s.starts_with("modal:") => {
+            budget::crossing(sc, Method::Modal { modes: modes(s)? }, false)?
+        }
+        s if s.starts_with("closed-form:") => budget::closed_form(sc, modes(s)?)?,
+        _ => return Ok(()),
+    };
+    est.check(&format!("solution `{spec}`"), allow_large)
+        .map(|_| ())
+}

@@ -1,0 +1,68 @@
+//! Unit tests of the validation suite.
+
+use super::*;
+use crate::input::case::CaseSource;
+use std::path::Path;
+
+/// The built-in suite is the shipped folder, file for file.
+#[test]
+fn the_embedded_suite_is_the_suite_folder() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SUITE);
+    let files = suite_files(&dir).unwrap();
+    let names: Vec<String> = files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    let embedded: Vec<&str> = EMBEDDED_SUITE.iter().map(|(n, _)| *n).collect();
+    assert_eq!(names, embedded, "add the new suite file to EMBEDDED_SUITE");
+    for (f, (_, text)) in files.iter().zip(EMBEDDED_SUITE) {
+        assert_eq!(&std::fs::read_to_string(f).unwrap(), text);
+    }
+}
+
+#[test]
+fn spec_errors_name_the_line_and_the_valid_choices() {
+    let good = EMBEDDED_SUITE[0].1;
+    let src = || CaseSource::File("v.toml".into());
+    assert!(parse(good, src()).is_ok());
+    let e = parse(
+        &good.replacen("tolerance = 1e-4", "tolerance = inf", 1),
+        src(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.starts_with("v.toml:9: `validation.check[0].tolerance`"),
+        "{e}"
+    );
+    let e = parse(&good.replacen("\"fe\"", "\"fem\"", 1), src())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("validation.check[0].solution") && e.contains("modal:N"),
+        "{e}"
+    );
+}
+
+/// The quasi-static solution carries its moment maximum: a creeping force (two-span suite case,
+/// speed parameter 0.0012) gives FE and static m_maxmax within 5e-3, as its moment histories
+/// are; an absurdly tight tolerance fails.
+#[test]
+fn a_moment_maxmax_check_against_the_quasi_static_solution() {
+    let (_, two_span) = EMBEDDED_SUITE[6];
+    let check = |tolerance: &str| {
+        let text = two_span.replacen(
+            "[[validation.check]]",
+            &format!("[[validation.check]]\nquantity = \"m_maxmax\"\nsolution = \"fe\"\nreference = \"static\"\ntolerance = {tolerance}\n\n[[validation.check]]"),
+            1,
+        );
+        let (mut spec, case) = parse(&text, CaseSource::File("m.toml".into())).unwrap();
+        spec.check.truncate(1);
+        run_case(&spec, &case, false).unwrap().remove(0)
+    };
+    let row = check("5e-3");
+    assert_eq!(row.quantity, "m_maxmax");
+    assert!(row.reference_value > 0.0, "{row:?}");
+    assert!(row.passed(), "{row:?}");
+    assert!(!check("1e-15").passed());
+}
