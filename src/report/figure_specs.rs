@@ -59,95 +59,25 @@ const BOUNCE: &str = "bounce (m)";
 const ACCELERATION: &str = "acceleration (m/s2)";
 
 /// Figs. 3–8, then 21–22: midspan deflection, the vehicle's DOFs, the seats' accelerations.
+#[rustfmt::skip]
 const HISTORIES: [HistorySpec; 8] = [
-    (
-        "fig03_midspan_deflection",
-        "Midspan deflection (seed Fig. 3)",
-        "deflection (m)",
-        Curve::Probe,
-        false,
-    ),
-    (
-        "fig04_body_bounce",
-        "Body bounce (seed Fig. 4)",
-        BOUNCE,
-        Curve::Dof("body_bounce_m"),
-        false,
-    ),
-    (
-        "fig05_driver_bounce",
-        "Driver bounce (seed Fig. 5)",
-        BOUNCE,
-        Curve::Dof("driver_bounce_m"),
-        false,
-    ),
-    (
-        "fig06_passenger_bounce",
-        "Passenger bounce (seed Fig. 6)",
-        BOUNCE,
-        Curve::Dof("passenger_bounce_m"),
-        false,
-    ),
-    (
-        "fig07_front_axle_bounce",
-        "Front axle bounce (seed Fig. 7)",
-        BOUNCE,
-        Curve::Dof("front_axle_bounce_m"),
-        false,
-    ),
-    (
-        "fig08_rear_axle_bounce",
-        "Rear axle bounce (seed Fig. 8)",
-        BOUNCE,
-        Curve::Dof("rear_axle_bounce_m"),
-        false,
-    ),
-    (
-        "fig21_driver_acceleration",
-        "Driver seat vertical acceleration",
-        ACCELERATION,
-        Curve::Seat("driver"),
-        false,
-    ),
-    (
-        "fig22_passenger_acceleration",
-        "Passenger seat vertical acceleration",
-        ACCELERATION,
-        Curve::Seat("passenger"),
-        false,
-    ),
+    ("fig03_midspan_deflection", "Midspan deflection (seed Fig. 3)", "deflection (m)", Curve::Probe, false),
+    ("fig04_body_bounce", "Body bounce (seed Fig. 4)", BOUNCE, Curve::Dof("body_bounce_m"), false),
+    ("fig05_driver_bounce", "Driver bounce (seed Fig. 5)", BOUNCE, Curve::Dof("driver_bounce_m"), false),
+    ("fig06_passenger_bounce", "Passenger bounce (seed Fig. 6)", BOUNCE, Curve::Dof("passenger_bounce_m"), false),
+    ("fig07_front_axle_bounce", "Front axle bounce (seed Fig. 7)", BOUNCE, Curve::Dof("front_axle_bounce_m"), false),
+    ("fig08_rear_axle_bounce", "Rear axle bounce (seed Fig. 8)", BOUNCE, Curve::Dof("rear_axle_bounce_m"), false),
+    ("fig21_driver_acceleration", "Driver seat vertical acceleration", ACCELERATION, Curve::Seat("driver"), false),
+    ("fig22_passenger_acceleration", "Passenger seat vertical acceleration", ACCELERATION, Curve::Seat("passenger"), false),
 ];
 
 /// Figs. 11–12: the maxima over x at each instant, and where.
+#[rustfmt::skip]
 const OVER_X: [HistorySpec; 4] = [
-    (
-        "fig11a_max_deflection_over_x",
-        "Maximum deflection over the bridge at each instant (seed Fig. 11a)",
-        "max |y| (m)",
-        Curve::MaxDeflection,
-        false,
-    ),
-    (
-        "fig11b_max_deflection_location",
-        "Location of the maximum deflection (seed Fig. 11b)",
-        "x (m)",
-        Curve::MaxDeflectionAt,
-        true,
-    ),
-    (
-        "fig12a_max_moment_over_x",
-        "Maximum bending moment over the bridge at each instant (seed Fig. 12a)",
-        "max |M| (N m)",
-        Curve::MaxMoment,
-        false,
-    ),
-    (
-        "fig12b_max_moment_location",
-        "Location of the maximum bending moment (seed Fig. 12b)",
-        "x (m)",
-        Curve::MaxMomentAt,
-        true,
-    ),
+    ("fig11a_max_deflection_over_x", "Maximum deflection over the bridge at each instant (seed Fig. 11a)", "max |y| (m)", Curve::MaxDeflection, false),
+    ("fig11b_max_deflection_location", "Location of the maximum deflection (seed Fig. 11b)", "x (m)", Curve::MaxDeflectionAt, true),
+    ("fig12a_max_moment_over_x", "Maximum bending moment over the bridge at each instant (seed Fig. 12a)", "max |M| (N m)", Curve::MaxMoment, false),
+    ("fig12b_max_moment_location", "Location of the maximum bending moment (seed Fig. 12b)", "x (m)", Curve::MaxMomentAt, true),
 ];
 
 /// A figure against speed: name, title, y label, the maxima shown (label, field), whether the
@@ -162,45 +92,16 @@ type SpeedSpec = (
 );
 
 /// Figs. 14–15: maxima against speed and where they occur.
+#[rustfmt::skip]
 const AGAINST_SPEED: [SpeedSpec; 4] = [
-    (
-        "fig14a_y_maxmax_vs_speed",
-        "Maximum dynamic deflection against speed (seed Fig. 14a)",
-        "y_maxmax (m)",
-        &[("y_maxmax", |m| m.deflection.value)],
-        false,
-        false,
-    ),
-    (
-        "fig14b_deflection_location_vs_speed",
-        "Where the maximum deflection occurs (seed Fig. 14b)",
-        "x (m)",
-        &[
-            ("x_maxmax", |m| m.deflection.x),
-            ("vehicle c.g. then", |m| m.deflection.x_cg),
-        ],
-        false,
-        true,
-    ),
-    (
-        "fig15a_m_maxmax_vs_speed",
-        "Maximum bending moment against speed (seed Fig. 15a)",
-        "M_maxmax (N m)",
-        &[("M_maxmax", |m| m.moment.value)],
-        true,
-        false,
-    ),
-    (
-        "fig15b_moment_location_vs_speed",
-        "Where the maximum bending moment occurs (seed Fig. 15b)",
-        "x (m)",
-        &[
-            ("x of M_maxmax", |m| m.moment.x),
-            ("vehicle c.g. then", |m| m.moment.x_cg),
-        ],
-        true,
-        true,
-    ),
+    ("fig14a_y_maxmax_vs_speed", "Maximum dynamic deflection against speed (seed Fig. 14a)", "y_maxmax (m)",
+        &[("y_maxmax", |m| m.deflection.value)], false, false),
+    ("fig14b_deflection_location_vs_speed", "Where the maximum deflection occurs (seed Fig. 14b)", "x (m)",
+        &[("x_maxmax", |m| m.deflection.x), ("vehicle c.g. then", |m| m.deflection.x_cg)], false, true),
+    ("fig15a_m_maxmax_vs_speed", "Maximum bending moment against speed (seed Fig. 15a)", "M_maxmax (N m)",
+        &[("M_maxmax", |m| m.moment.value)], true, false),
+    ("fig15b_moment_location_vs_speed", "Where the maximum bending moment occurs (seed Fig. 15b)", "x (m)",
+        &[("x of M_maxmax", |m| m.moment.x), ("vehicle c.g. then", |m| m.moment.x_cg)], true, true),
 ];
 
 /// The bounds of ISO 2631-1 Annex C's comfort bands, m/s².
