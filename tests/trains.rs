@@ -67,9 +67,7 @@ fn hslm_a1_on_a_simply_supported_span_matches_frybas_series() {
         })
         .collect();
     let fe = &r.probe_deflection[0];
-    let num: f64 = fe.iter().zip(&exact).map(|(a, b)| (a - b).powi(2)).sum();
-    let den: f64 = exact.iter().map(|b| b * b).sum();
-    let rel = (num / den).sqrt();
+    let rel = vbi::rel_l2(fe, &exact);
     assert!(rel < 1e-4, "relative L2 difference {rel:e}");
     let peak = |x: &[f64]| x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let dp = (peak(fe) - peak(&exact)).abs() / peak(&exact);
