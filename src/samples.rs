@@ -12,7 +12,7 @@
 
 use crate::error::Result;
 use crate::input::case::Case;
-use crate::model::mesh::{Mesh, Section};
+use crate::model::mesh::{Beam, Mesh, Section};
 use crate::model::scenario::Scenario;
 use crate::model::support::Support;
 use crate::model::vehicle::{HalfCar, QuarterCar};
@@ -37,6 +37,7 @@ pub const SECTION: Section = Section {
     ei: EI,
     mass: MASS_PER_LENGTH,
     damping: DAMPING_PER_LENGTH,
+    beam: Beam::EulerBernoulli,
 };
 
 /// The seed bridge in `n` equal elements.
