@@ -2,6 +2,7 @@
 //! linearity, and energy conservation in free vibration.
 
 use vbi::analytic::{self, HingedBeam};
+use vbi::rel_l2;
 use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::Road;
@@ -52,12 +53,6 @@ fn run(
         ..Default::default()
     };
     simulate(&mesh, &sys, &veh, &Road::Smooth, &p).unwrap()
-}
-
-fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
-    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
-    let den: f64 = b.iter().map(|y| y * y).sum();
-    (num / den).sqrt()
 }
 
 #[test]

@@ -1,11 +1,12 @@
 //! Results as named columns and documents: the tables of `vbi simulate` (history, envelope) and
 //! `vbi sweep` as arrays of numbers with their CSV column names, and their `summary.json`
-//! documents. `output::run_files` and `output::sweep_files` render these, so a caller holding
+//! documents. `run_files` and `sweep_files` render these, so a caller holding
 //! the arrays (the Python package) sees exactly what the files hold, at full precision.
 
 use crate::results::run_result::RunResult;
 use crate::studies::sweep::SweepResult;
 use std::borrow::Cow;
+use std::path::{Path, PathBuf};
 
 /// How a column is printed in the CSV files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -373,6 +374,40 @@ pub fn sweep_summary(method: &str, res: &SweepResult) -> serde_json::Value {
         "at_deflection_critical": at(&res.deflection.at),
         "at_moment_critical": at(&res.moment.at),
     })
+}
+
+/// The three files of `vbi simulate`: history.csv, envelope.csv, summary.json (their columns
+/// and document are built in `tables`).
+/// `statics`: the quasi-static (y, M) maxima, for the dynamic amplification factors.
+pub fn run_files(
+    dir: &Path,
+    speed_kmh: f64,
+    res: &crate::results::run_result::RunResult,
+    statics: Option<(f64, f64)>,
+) -> Vec<(PathBuf, Vec<u8>)> {
+    let summary = run_summary(speed_kmh, res, statics);
+    let json = serde_json::to_vec_pretty(&summary).expect("serialising a JSON value");
+    vec![
+        (dir.join("history.csv"), csv(&history(res))),
+        (dir.join("envelope.csv"), csv(&envelope(res))),
+        (dir.join("summary.json"), json),
+    ]
+}
+
+/// `sweep.csv` and `summary.json` of `vbi sweep`.
+pub fn sweep_files(
+    dir: &Path,
+    method: &str,
+    res: &crate::studies::sweep::SweepResult,
+) -> Vec<(PathBuf, Vec<u8>)> {
+    let summary = sweep_summary(method, res);
+    vec![
+        (dir.join("sweep.csv"), csv(&sweep_table(res))),
+        (
+            dir.join("summary.json"),
+            serde_json::to_vec_pretty(&summary).expect("JSON value"),
+        ),
+    ]
 }
 
 #[cfg(test)]

@@ -1,0 +1,281 @@
+//! The shape of the code (issue 13): layers import only from the layers below them, modules form
+//! no import cycle, files stay under 500 lines and functions under 120. Read from the sources as
+//! text, so a violation fails here with the file and line, not in a review.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Import order, lowest first: a layer may use the layers before it and itself.
+const LAYERS: [(&str, u32); 12] = [
+    ("error", 0),
+    ("progress", 0),
+    ("model", 1),
+    ("reference", 2),
+    ("results", 2),
+    ("modal", 3),
+    ("fe", 3),
+    ("input", 4),
+    ("samples", 5),
+    ("studies", 6),
+    ("report", 7),
+    ("cli", 8),
+];
+
+fn rank(layer: &str) -> Option<u32> {
+    LAYERS.iter().find(|(l, _)| *l == layer).map(|(_, r)| *r)
+}
+
+fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            sources(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The file's lines before its unit-test module (tests may reach anywhere).
+fn body(text: &str) -> Vec<&str> {
+    let lines: Vec<&str> = text.lines().collect();
+    let end = (0..lines.len())
+        .find(|&i| {
+            lines[i].trim() == "#[cfg(test)]"
+                && lines
+                    .get(i + 1)
+                    .is_some_and(|l| l.trim_start().starts_with("mod "))
+        })
+        .unwrap_or(lines.len());
+    lines[..end].to_vec()
+}
+
+/// The module path of a source file: src/fe/coupled.rs → fe::coupled, src/fe/mod.rs → fe.
+fn module(src: &Path, p: &Path) -> String {
+    let rel = p.strip_prefix(src).unwrap().with_extension("");
+    let mut parts: Vec<String> = rel
+        .iter()
+        .map(|s| s.to_string_lossy().into_owned())
+        .collect();
+    if parts.last().is_some_and(|l| l == "mod") {
+        parts.pop();
+    }
+    parts.join("::")
+}
+
+/// Every `crate::a::b…` path named in `code` (comments already removed), as its module-path
+/// words with the byte offset where it starts; `crate::{a::b, c::{d, e}}` gives each item.
+fn crate_paths(code: &str) -> Vec<(usize, Vec<String>)> {
+    let mut out = Vec::new();
+    for (i, _) in code.match_indices("crate::") {
+        if i > 0 && code[..i].ends_with(|c: char| c.is_ascii_alphanumeric() || c == '_') {
+            continue; // `$crate::` or a longer identifier
+        }
+        paths_at(&code[i + 7..], Vec::new(), i, &mut out);
+    }
+    out
+}
+
+fn paths_at(rest: &str, mut prefix: Vec<String>, at: usize, out: &mut Vec<(usize, Vec<String>)>) {
+    let mut r = rest;
+    loop {
+        if let Some(group) = r.strip_prefix('{') {
+            // split the group at its top-level commas
+            let (mut depth, mut start) = (0usize, 0usize);
+            for (k, c) in group.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' if depth == 0 => {
+                        paths_at(group[start..k].trim_start(), prefix.clone(), at, out);
+                        return;
+                    }
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => {
+                        paths_at(group[start..k].trim_start(), prefix.clone(), at, out);
+                        start = k + 1;
+                    }
+                    _ => {}
+                }
+            }
+            return;
+        }
+        let w: String = r
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        if w.is_empty() || !w.starts_with(|c: char| c.is_ascii_lowercase()) || w == "self" {
+            break;
+        }
+        prefix.push(w.clone());
+        match r[w.len()..].strip_prefix("::") {
+            Some(next) => r = next,
+            None => break,
+        }
+    }
+    if !prefix.is_empty() {
+        out.push((at, prefix));
+    }
+}
+
+/// The file's code before its unit tests, comments blanked, and a byte offset → line map.
+fn code_of(text: &str) -> (String, Vec<usize>) {
+    let mut code = String::new();
+    let mut starts = Vec::new();
+    for l in body(text) {
+        starts.push(code.len());
+        let c = l.find("//").map_or(l, |i| &l[..i]);
+        code.push_str(c);
+        code.push('\n');
+    }
+    (code, starts)
+}
+
+fn line_of(starts: &[usize], at: usize) -> usize {
+    starts.partition_point(|&s| s <= at)
+}
+
+fn all() -> (PathBuf, Vec<(PathBuf, String)>) {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&src, &mut files);
+    files.sort();
+    let texts = files
+        .into_iter()
+        .map(|p| {
+            let t = std::fs::read_to_string(&p).unwrap();
+            (p, t)
+        })
+        .collect();
+    (src, texts)
+}
+
+#[test]
+fn layers_import_only_from_below() {
+    let (src, files) = all();
+    let mut bad = Vec::new();
+    for (p, text) in &files {
+        if p.to_string_lossy().ends_with("tests.rs") {
+            continue; // unit tests in a sibling file may reach anywhere
+        }
+        let m = module(&src, p);
+        let Some(own) = rank(m.split("::").next().unwrap()) else {
+            continue; // lib.rs, main.rs
+        };
+        let (code, starts) = code_of(text);
+        for (at, path) in crate_paths(&code) {
+            if let Some(r) = rank(&path[0]) {
+                let same = path[0] == m.split("::").next().unwrap();
+                if r > own || (r == own && !same && r != 0) {
+                    let n = line_of(&starts, at);
+                    bad.push(format!(
+                        "{}:{n}: {m} uses crate::{}",
+                        p.display(),
+                        path.join("::")
+                    ));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "upward imports:\n{}", bad.join("\n"));
+}
+
+#[test]
+fn modules_form_no_import_cycle() {
+    let (src, files) = all();
+    let known: BTreeSet<String> = files.iter().map(|(p, _)| module(&src, p)).collect();
+    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for (p, text) in files
+        .iter()
+        .filter(|(p, _)| !p.to_string_lossy().ends_with("tests.rs"))
+    {
+        let m = module(&src, p);
+        let deps = graph.entry(m.clone()).or_default();
+        for (_, path) in crate_paths(&code_of(text).0) {
+            // the longest prefix of the path that is a module file
+            let target = (1..=path.len())
+                .rev()
+                .map(|k| path[..k].join("::"))
+                .find(|t| known.contains(t));
+            if let Some(t) = target {
+                // a folder's mod.rs re-exporting its own children is not a cycle
+                if t != m && !t.starts_with(&format!("{m}::")) {
+                    deps.insert(t);
+                }
+            }
+        }
+    }
+    // depth-first search for a back edge
+    fn visit(
+        n: &str,
+        g: &BTreeMap<String, BTreeSet<String>>,
+        state: &mut BTreeMap<String, u8>,
+        stack: &mut Vec<String>,
+    ) -> Option<Vec<String>> {
+        state.insert(n.to_string(), 1);
+        stack.push(n.to_string());
+        for d in g.get(n).into_iter().flatten() {
+            match state.get(d.as_str()).copied().unwrap_or(0) {
+                1 => {
+                    let i = stack.iter().position(|s| s == d).unwrap();
+                    let mut c = stack[i..].to_vec();
+                    c.push(d.clone());
+                    return Some(c);
+                }
+                0 => {
+                    if let Some(c) = visit(d, g, state, stack) {
+                        return Some(c);
+                    }
+                }
+                _ => {}
+            }
+        }
+        stack.pop();
+        state.insert(n.to_string(), 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    for n in graph.keys() {
+        if state.get(n.as_str()).copied().unwrap_or(0) == 0 {
+            if let Some(c) = visit(n, &graph, &mut state, &mut Vec::new()) {
+                panic!("import cycle: {}", c.join(" -> "));
+            }
+        }
+    }
+}
+
+#[test]
+fn files_and_functions_stay_short() {
+    let (_, files) = all();
+    let mut bad = Vec::new();
+    for (p, text) in &files {
+        let n = text.lines().count();
+        if n > 500 {
+            bad.push(format!("{}: {n} lines (limit 500)", p.display()));
+        }
+        let lines = body(text);
+        for (i, l) in lines.iter().enumerate() {
+            let t = l.trim_start();
+            let t = t
+                .strip_prefix("pub(crate) ")
+                .or_else(|| t.strip_prefix("pub "))
+                .unwrap_or(t);
+            let t = t.strip_prefix("const ").unwrap_or(t);
+            if !t.starts_with("fn ") || l.trim_end().ends_with(';') {
+                continue;
+            }
+            let indent = l.len() - l.trim_start().len();
+            let close = format!("{}}}", " ".repeat(indent));
+            if let Some(j) = (i + 1..lines.len()).find(|&j| lines[j] == close) {
+                if j - i + 1 > 120 {
+                    bad.push(format!(
+                        "{}:{}: a function of {} lines (limit 120)",
+                        p.display(),
+                        i + 1,
+                        j - i + 1
+                    ));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
