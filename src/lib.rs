@@ -44,4 +44,4 @@ pub use progress::with_hook;
 pub use reference::{analytic, closed_form};
 pub use report::{figures, output, plot, tables};
 pub use results::{comfort, response, weighting};
-pub use studies::{budget, convergence, validation};
+pub use studies::{budget, convergence, study, validation};

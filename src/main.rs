@@ -1,5 +1,7 @@
 //! The `vbi` command line: parses arguments, calls the library, prints. No physics here.
 
+mod cli;
+
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -168,6 +170,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    Study(cli::study::Args),
 }
 
 /// A line on stdout. A closed pipe (`vbi … | head -1`) silences the rest of the printing and
@@ -329,6 +332,7 @@ fn run(cli: Cli) -> Result<()> {
             to,
             json,
         } => cmd_comfort(&file, &column, &time_column, &weighting, from, to, json),
+        Command::Study(a) => cli::study::run(a),
     }
 }
 

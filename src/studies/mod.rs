@@ -2,5 +2,6 @@
 
 pub mod budget;
 pub mod convergence;
+pub mod study;
 pub mod sweep;
 pub mod validation;

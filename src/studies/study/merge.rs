@@ -1,0 +1,391 @@
+//! `vbi study merge`: shards checked against each other (one study hash, one header, every
+//! task once), joined into one table in task order, and summarised in `statistics.json`, per
+//! speed when the speed is a grid key, with a figure of the DAF percentiles against speed.
+
+use crate::error::{Result, VbiError};
+use crate::studies::study::shard::LIFT_OFF;
+use crate::studies::study::statistics::{summarize, Summary, CONFIDENCE, PERCENTILES};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The joined shards.
+#[derive(Debug, Clone)]
+pub struct Merged {
+    /// the first shard's manifest (the study's identity)
+    pub manifest: serde_json::Value,
+    pub header: Vec<String>,
+    /// the rows as written by the shards, in task order
+    pub rows: Vec<Vec<String>>,
+    pub dirs: Vec<PathBuf>,
+}
+
+fn bad(dir: &Path, m: impl Into<String>) -> VbiError {
+    VbiError::input(&dir.display().to_string(), "", m)
+}
+
+struct ShardDir {
+    dir: PathBuf,
+    manifest: serde_json::Value,
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+fn read_shard(dir: &Path) -> Result<ShardDir> {
+    let mpath = dir.join("manifest.json");
+    if !mpath.exists() {
+        return Err(bad(
+            dir,
+            "no manifest.json: expected the --out directory of a finished `vbi study` shard",
+        ));
+    }
+    let text = crate::input::case::read_input(&mpath, "manifest")?;
+    let manifest: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(&mpath, format!("not a vbi manifest: {e}")))?;
+    if manifest["study_hash"].as_str().is_none() || manifest["tasks_total"].as_u64().is_none() {
+        return Err(bad(
+            &mpath,
+            "expected `study_hash` and `tasks_total`: not a `vbi study` manifest",
+        ));
+    }
+    let rpath = dir.join("results.csv");
+    let mut r = csv::Reader::from_path(&rpath).map_err(|e| match e.into_kind() {
+        csv::ErrorKind::Io(io) => VbiError::io(&rpath, io),
+        other => bad(&rpath, format!("{other:?}")),
+    })?;
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| bad(&rpath, e.to_string()))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            rec.map(|x| x.iter().map(String::from).collect())
+                .map_err(|e| bad(&rpath, e.to_string()))
+        })
+        .collect::<Result<Vec<Vec<String>>>>()?;
+    Ok(ShardDir {
+        dir: dir.to_path_buf(),
+        manifest,
+        header,
+        rows,
+    })
+}
+
+/// A short list: "3, 10, 17 and 25 more".
+fn list(v: &[u64]) -> String {
+    let shown: Vec<String> = v.iter().take(12).map(u64::to_string).collect();
+    match v.len() {
+        n if n > 12 => format!("{} and {} more", shown.join(", "), n - 12),
+        _ => shown.join(", "),
+    }
+}
+
+/// Read and check the shard directories and join their rows in task order.
+pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
+    for (i, d) in dirs.iter().enumerate() {
+        let same = |e: &PathBuf| match (std::fs::canonicalize(e), std::fs::canonicalize(d)) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => e == d,
+        };
+        if dirs[..i].iter().any(same) {
+            return Err(bad(d, "is given twice: name each shard directory once"));
+        }
+    }
+    let shards = dirs
+        .iter()
+        .map(|d| read_shard(d))
+        .collect::<Result<Vec<_>>>()?;
+    let first = shards
+        .first()
+        .ok_or_else(|| VbiError::Usage("merge: no shard directories given".into()))?;
+    let hash = first.manifest["study_hash"].as_str().unwrap_or("");
+    let total = first.manifest["tasks_total"].as_u64().unwrap_or(0);
+    let mut owner: BTreeMap<u64, usize> = BTreeMap::new();
+    let mut rows: Vec<(u64, Vec<String>)> = Vec::new();
+    for (s, sh) in shards.iter().enumerate() {
+        let h = sh.manifest["study_hash"].as_str().unwrap_or("");
+        if h != hash {
+            return Err(bad(&sh.dir, format!(
+                "belongs to another study (hash {h}, {}) than {} (hash {hash}, {}): merge shards of one study file",
+                sh.manifest["study"], first.dir.display(), first.manifest["study"]
+            )));
+        }
+        if sh.header != first.header {
+            return Err(bad(
+                &sh.dir,
+                format!(
+                    "results.csv has other columns than {}'s",
+                    first.dir.display()
+                ),
+            ));
+        }
+        for row in &sh.rows {
+            let i: u64 = row
+                .first()
+                .and_then(|c| c.parse().ok())
+                .filter(|&i| i < total)
+                .ok_or_else(|| {
+                    bad(
+                        &sh.dir,
+                        format!(
+                            "results.csv: task {:?} is not a task of this study (0 to {})",
+                            row.first(),
+                            total.saturating_sub(1)
+                        ),
+                    )
+                })?;
+            if let Some(&o) = owner.get(&i) {
+                return Err(bad(&sh.dir, format!(
+                    "task {i} is also in {}: each task must be in one shard only (were shards of two --shard K/N splits mixed?)",
+                    shards[o].dir.display()
+                )));
+            }
+            owner.insert(i, s);
+            rows.push((i, row.clone()));
+        }
+    }
+    let missing: Vec<u64> = (0..total).filter(|i| !owner.contains_key(i)).collect();
+    if !missing.is_empty() {
+        return Err(VbiError::input(
+            "",
+            "",
+            missing_message(&shards, &missing, total),
+        ));
+    }
+    rows.sort_by_key(|r| r.0);
+    Ok(Merged {
+        manifest: first.manifest.clone(),
+        header: first.header.clone(),
+        rows: rows.into_iter().map(|r| r.1).collect(),
+        dirs: dirs.to_vec(),
+    })
+}
+
+/// Which tasks are missing, and which shards when every shard is of the same N.
+fn missing_message(shards: &[ShardDir], missing: &[u64], total: u64) -> String {
+    let ns: Vec<u64> = shards
+        .iter()
+        .filter_map(|s| s.manifest["shard"]["n"].as_u64())
+        .collect();
+    let mut m = format!(
+        "{} of {total} tasks missing (tasks {})",
+        missing.len(),
+        list(missing)
+    );
+    if !ns.is_empty() && ns.iter().all(|&n| n == ns[0]) {
+        let n = ns[0];
+        let have: Vec<u64> = shards
+            .iter()
+            .filter_map(|s| s.manifest["shard"]["k"].as_u64())
+            .collect();
+        let gone: Vec<String> = (0..n)
+            .filter(|k| !have.contains(k))
+            .map(|k| format!("{k}/{n}"))
+            .collect();
+        if !gone.is_empty() {
+            m.push_str(&format!(": shard{} {} not given (run `vbi study STUDY --shard K/N` for {}, or add its directory)",
+                if gone.len() > 1 { "s" } else { "" }, gone.join(", "), if gone.len() > 1 { "them" } else { "it" }));
+        } else {
+            m.push_str(": every shard is given, but some are incomplete: re-run them");
+        }
+    }
+    m
+}
+
+impl Merged {
+    /// The results table, as the shards wrote it, in task order.
+    pub fn table_csv(&self) -> Vec<u8> {
+        crate::report::output::csv_bytes(&self.header, self.rows.iter().cloned())
+    }
+
+    fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.header.iter().position(|h| h == name)?;
+        Some(
+            self.rows
+                .iter()
+                .map(|r| r[j].parse().unwrap_or(f64::NAN))
+                .collect(),
+        )
+    }
+
+    fn names(&self, key: &str) -> Vec<String> {
+        self.manifest[key]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|v| v.as_str().map(String::from))
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// The groups of task rows: all tasks, then one per grid speed (when speed is varied).
+    fn groups(&self) -> Vec<(Option<f64>, Vec<usize>)> {
+        let mut g = vec![(None, (0..self.rows.len()).collect())];
+        if let Some(col) = self.manifest["group_by"]
+            .as_str()
+            .and_then(|c| self.column(c))
+        {
+            let mut speeds: Vec<f64> = col.clone();
+            speeds.sort_by(f64::total_cmp);
+            speeds.dedup();
+            for v in speeds {
+                g.push((Some(v), (0..col.len()).filter(|&i| col[i] == v).collect()));
+            }
+        }
+        g
+    }
+
+    /// `statistics.json`: per output mean, sd, min, max and the 5/50/95/99th percentiles with
+    /// bootstrap confidence intervals, over all tasks and per grid speed.
+    pub fn statistics(&self) -> serde_json::Value {
+        let outputs = self.names("statistics");
+        let cols: Vec<(String, Vec<f64>)> = outputs
+            .iter()
+            .filter_map(|o| self.column(o).map(|c| (o.clone(), c)))
+            .collect();
+        let lift = self.column(LIFT_OFF).unwrap_or_default();
+        let seed = self.manifest["seed"].as_u64().unwrap_or(0);
+        let b = self.manifest["bootstrap"].as_u64().unwrap_or(1000) as usize;
+        let groups = self.groups();
+        let jobs: Vec<(usize, usize)> = (0..groups.len())
+            .flat_map(|g| (0..cols.len()).map(move |c| (g, c)))
+            .collect();
+        let sums: Vec<Summary> = jobs
+            .par_iter()
+            .map(|&(g, c)| {
+                let v: Vec<f64> = groups[g].1.iter().map(|&i| cols[c].1[i]).collect();
+                let key = format!("statistics/{}/{}", groups[g].0.unwrap_or(-1.0), cols[c].0);
+                summarize(&v, b, seed, &key)
+            })
+            .collect();
+        let group_json = |g: usize| {
+            let mut o = serde_json::Map::new();
+            for (c, (name, _)) in cols.iter().enumerate() {
+                o.insert(name.clone(), summary_json(&sums[g * cols.len() + c]));
+            }
+            let idx = &groups[g].1;
+            serde_json::json!({
+                "tasks": idx.len(),
+                "lift_off_tasks": idx.iter().filter(|&&i| lift.get(i).is_some_and(|t| !t.is_nan())).count(),
+                "outputs": o,
+            })
+        };
+        let mut doc = serde_json::json!({
+            "study": self.manifest["study"],
+            "study_hash": self.manifest["study_hash"],
+            "tasks": self.rows.len(),
+            "bootstrap_resamples": b,
+            "confidence": CONFIDENCE,
+            "percentiles": PERCENTILES,
+            "percentile_definition": "linear interpolation between order statistics (Hyndman & Fan 7, numpy's default); intervals by the bootstrap percentile method",
+            "all": group_json(0),
+        });
+        if groups.len() > 1 {
+            let by: Vec<serde_json::Value> = (1..groups.len())
+                .map(|g| {
+                    let mut v = group_json(g);
+                    v["speed_kmh"] = serde_json::json!(groups[g].0);
+                    v
+                })
+                .collect();
+            doc["by_speed"] = serde_json::Value::Array(by);
+        }
+        doc
+    }
+
+    /// The figures of the DAF percentiles against speed (`daf_deflection_percentiles`,
+    /// `daf_moment_percentiles`, PNG and SVG) from `statistics.json`; none without grid speeds.
+    pub fn draw_figures(&self, stats: &serde_json::Value, dir: &Path) -> Result<usize> {
+        let Some(by) = stats["by_speed"].as_array() else {
+            return Ok(0);
+        };
+        let speeds: Vec<f64> = by
+            .iter()
+            .map(|g| g["speed_kmh"].as_f64().unwrap_or(f64::NAN))
+            .collect();
+        let mut drawn = 0;
+        for (out, what) in [
+            ("daf_deflection", "deflection"),
+            ("daf_moment", "bending moment"),
+        ] {
+            let curves: Vec<(String, Vec<f64>)> = PERCENTILES
+                .iter()
+                .map(|p| {
+                    let label = format!("p{p}");
+                    let y = by
+                        .iter()
+                        .map(|g| {
+                            g["outputs"][out][&label]["value"]
+                                .as_f64()
+                                .unwrap_or(f64::NAN)
+                        })
+                        .collect();
+                    (label, y)
+                })
+                .collect();
+            if curves.iter().all(|c| c.1.iter().all(|v| v.is_nan())) {
+                continue;
+            }
+            let title =
+                format!("DAF of the {what}: percentiles over the study's tasks at each speed");
+            let p = crate::report::plot::LinePlot {
+                title: &title,
+                x_label: "speed (km/h)",
+                y_label: "dynamic amplification factor",
+                series: curves
+                    .iter()
+                    .map(|(l, y)| crate::report::plot::Series {
+                        label: l,
+                        x: &speeds,
+                        y,
+                    })
+                    .collect(),
+                y_range: None,
+            };
+            let stem = format!("{out}_percentiles");
+            p.write(&dir.join(&stem))
+                .map_err(|e| e.into_error(&format!("plot {stem}")))?;
+            drawn += 1;
+        }
+        Ok(drawn)
+    }
+
+    /// The merged manifest: the study's, with the shards it was merged from.
+    pub fn manifest(&self) -> serde_json::Value {
+        let mut m = self.manifest.clone();
+        m["shard"] = serde_json::json!({ "k": 0, "n": 1 });
+        m["tasks"] = serde_json::json!(self.rows.len());
+        m["merged_from"] = serde_json::json!(self
+            .dirs
+            .iter()
+            .map(|d| d.display().to_string())
+            .collect::<Vec<_>>());
+        if let Some(o) = m.as_object_mut() {
+            o.remove("elapsed_s");
+        }
+        m
+    }
+}
+
+fn summary_json(s: &Summary) -> serde_json::Value {
+    let num = |v: f64| {
+        if v.is_finite() {
+            serde_json::json!(v)
+        } else {
+            serde_json::Value::Null
+        }
+    };
+    let mut o = serde_json::json!({
+        "count": s.count, "mean": num(s.mean), "sd": num(s.sd), "min": num(s.min), "max": num(s.max),
+    });
+    for (p, e) in PERCENTILES.iter().zip(&s.percentiles) {
+        o[format!("p{p}")] = serde_json::json!({
+            "value": num(e.value), "ci_low": num(e.ci_low), "ci_high": num(e.ci_high),
+        });
+    }
+    o
+}

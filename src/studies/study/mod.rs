@@ -1,0 +1,19 @@
+//! Studies at scale (issue 19): Monte-Carlo and parameter studies of many crossings, each task
+//! a pure function of (study seed, task index), run in shards by any batch engine (Slurm job
+//! arrays, GNU parallel, Dask) and merged into one table and its statistics.
+//!
+//! - `spec`: the study file, `vary`: its varied keys;
+//! - `sample`: counter-based random streams and the distributions;
+//! - `shard`: running tasks and writing a shard's table and manifest;
+//! - `merge`: checking and joining shards, `statistics`: percentiles and bootstrap intervals.
+
+pub mod merge;
+pub mod sample;
+pub mod shard;
+pub mod spec;
+pub mod statistics;
+pub mod vary;
+
+pub use merge::{merge, Merged};
+pub use shard::{Shard, TaskRow};
+pub use spec::{Study, Values, Varied};

@@ -1,0 +1,286 @@
+//! Running a study's tasks: one crossing per task, its row of parameters and results, and a
+//! shard (the tasks with index ≡ K mod N) written as `results.csv` and `manifest.json`.
+
+use crate::error::{Result, VbiError};
+use crate::studies::study::spec::Study;
+use rayon::prelude::*;
+
+/// The results column that holds a time, not a response (printed with six decimals).
+pub const LIFT_OFF: &str = "tyre_lift_off_t_s";
+
+/// Shard K of N: the tasks whose index ≡ K (mod N), 0 ≤ K < N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub k: u64,
+    pub n: u64,
+}
+
+impl Shard {
+    pub const WHOLE: Shard = Shard { k: 0, n: 1 };
+
+    /// `"K/N"` with 0 ≤ K < N.
+    pub fn parse(s: &str) -> Result<Shard> {
+        let bad = || {
+            VbiError::Usage(format!(
+                "--shard {s}: expected K/N with 0 <= K < N (e.g. 0/8), or slurm"
+            ))
+        };
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n): (u64, u64) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if n == 0 || k >= n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+
+    /// From a Slurm job array: K = SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN (0 when unset),
+    /// N = SLURM_ARRAY_TASK_COUNT; `var` reads the environment.
+    pub fn from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Shard> {
+        let read = |name: &str, need: bool| -> Result<Option<u64>> {
+            match var(name) {
+                None if need => Err(VbiError::Usage(format!(
+                    "--shard slurm: ${name} is not set: run inside an sbatch --array job, or give --shard K/N"
+                ))),
+                None => Ok(None),
+                Some(v) => v.trim().parse().map(Some).map_err(|_| {
+                    VbiError::Usage(format!(
+                        "--shard slurm: ${name} = {v:?}: expected a whole number"
+                    ))
+                }),
+            }
+        };
+        let id = read("SLURM_ARRAY_TASK_ID", true)?.unwrap_or(0);
+        let count = read("SLURM_ARRAY_TASK_COUNT", true)?.unwrap_or(0);
+        let min = read("SLURM_ARRAY_TASK_MIN", false)?.unwrap_or(0);
+        let k = id.checked_sub(min).ok_or_else(|| {
+            VbiError::Usage(format!(
+                "--shard slurm: task id {id} is below the array's minimum {min}"
+            ))
+        })?;
+        Shard::parse(&format!("{k}/{count}")).map_err(|_| {
+            VbiError::Usage(format!(
+                "--shard slurm: task {id} (minimum {min}) of {count}: expected a contiguous array, e.g. --array=0-{}",
+                count.saturating_sub(1)
+            ))
+        })
+    }
+
+    /// This shard's task indices out of `total`.
+    pub fn tasks(&self, total: u64) -> impl Iterator<Item = u64> {
+        (self.k..total).step_by(self.n as usize)
+    }
+
+    pub fn name(&self) -> String {
+        format!("{}/{}", self.k, self.n)
+    }
+}
+
+/// One task's row: its index, the varied values, and the outputs (None: an empty cell).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskRow {
+    pub index: u64,
+    pub params: Vec<f64>,
+    pub outputs: Vec<Option<f64>>,
+}
+
+impl Study {
+    /// The seats and body rated for comfort (ISO 2631-1, vertical): one a_w column each.
+    fn comfort_names(&self) -> Vec<String> {
+        let g = self
+            .base
+            .run
+            .as_ref()
+            .and_then(|r| r.gravity)
+            .unwrap_or(9.81);
+        self.base
+            .vehicle_model
+            .as_ref()
+            .map(|v| v.build(g).comfort_points)
+            .unwrap_or_default()
+            .into_iter()
+            .filter(|c| c.weighting == crate::results::weighting::Weighting::Wk)
+            .map(|c| c.name)
+            .collect()
+    }
+
+    /// The output columns of every task, with their units.
+    pub fn output_columns(&self) -> Vec<String> {
+        let mut v: Vec<String> = [
+            "y_maxmax_m",
+            "m_maxmax_n_m",
+            "daf_deflection",
+            "daf_moment",
+            "peak_deck_acceleration_m_s2",
+        ]
+        .map(String::from)
+        .into();
+        v.extend(self.comfort_names().iter().map(|n| format!("a_w_{n}_m_s2")));
+        v.push(LIFT_OFF.into());
+        v
+    }
+
+    /// The outputs summarised in `statistics.json` (all but the lift-off time, which is
+    /// counted instead).
+    pub fn statistic_columns(&self) -> Vec<String> {
+        let mut v = self.output_columns();
+        v.retain(|c| c != LIFT_OFF);
+        v
+    }
+
+    /// The columns of `results.csv`: `task`, the varied keys, the outputs.
+    pub fn columns(&self) -> Vec<String> {
+        let mut v = vec!["task".to_string()];
+        v.extend(self.varied.iter().map(|k| k.column.clone()));
+        v.extend(self.output_columns());
+        v
+    }
+
+    /// The CSV cells of a row: task and values in Rust's shortest round-trip form, responses
+    /// with ten significant digits, the lift-off time with six decimals.
+    pub fn cells(&self, row: &TaskRow) -> Vec<String> {
+        let mut c = vec![row.index.to_string()];
+        c.extend(row.params.iter().map(|v| format!("{v}")));
+        let names = self.output_columns();
+        for (name, v) in names.iter().zip(&row.outputs) {
+            c.push(match v {
+                None => String::new(),
+                Some(x) if name == LIFT_OFF => format!("{x:.6}"),
+                Some(x) => format!("{x:.9e}"),
+            });
+        }
+        c
+    }
+
+    /// `results.csv` of `rows`.
+    pub fn table_csv(&self, rows: &[TaskRow]) -> Vec<u8> {
+        crate::report::output::csv_bytes(&self.columns(), rows.iter().map(|r| self.cells(r)))
+    }
+
+    /// Run task `index`: one crossing of its case, its maxima, DAFs, deck acceleration, comfort
+    /// and lift-off.
+    pub fn run_task(&self, index: u64) -> Result<TaskRow> {
+        let params = self.params(index)?;
+        let what = format!("task {index}");
+        let case = self.task_case(index)?;
+        let fail = |e| self.relocate(e, &params, &what);
+        let sc = crate::model::scenario::Scenario::from_case(&case, None).map_err(fail)?;
+        let res = sc.run_with(self.method).map_err(fail)?;
+        let sys = sc.bridge.assemble().map_err(fail)?;
+        let veh = sc.vehicle.build(sc.params.gravity);
+        let (ys, ms) = crate::fe::statics::crossing_maxima(&sc.bridge.mesh, &sys, &veh, &sc.params)
+            .map_err(fail)?;
+        let mx = crate::results::response::maxima(&res);
+        let peak_acc = res
+            .probe_acceleration
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        let rated = crate::results::ride::ride_comfort(&res).unwrap_or_default();
+        let mut outputs = vec![
+            Some(mx.deflection.value),
+            Some(mx.moment.value),
+            (ys > 0.0).then(|| mx.deflection.value / ys),
+            (ms > 0.0).then(|| mx.moment.value / ms),
+            (!res.probe_acceleration.is_empty()).then_some(peak_acc),
+        ];
+        outputs.extend(
+            self.comfort_names()
+                .iter()
+                .map(|n| crate::results::ride::a_w(&rated, n)),
+        );
+        outputs.push(res.contact_loss.map(|c| c.t));
+        Ok(TaskRow {
+            index,
+            params,
+            outputs,
+        })
+    }
+
+    /// Run the tasks of `shard` in parallel, in index order; `done` is called after each task.
+    /// The first failing task (lowest index) is the error.
+    pub fn run_shard(&self, shard: Shard, done: &(dyn Fn() + Sync)) -> Result<Vec<TaskRow>> {
+        let tasks: Vec<u64> = shard.tasks(self.tasks()).collect();
+        tasks
+            .par_iter()
+            .map(|&i| {
+                let r = self.run_task(i);
+                done();
+                r
+            })
+            .collect()
+    }
+
+    /// The manifest of a shard's output: the study's identity and hash, the shard, the columns.
+    pub fn manifest(&self, shard: Shard, rows: usize, elapsed_s: f64) -> serde_json::Value {
+        serde_json::json!({
+            "vbi_version": env!("CARGO_PKG_VERSION"),
+            "study": self.file,
+            "title": self.title,
+            "study_hash": self.hash,
+            "tasks_total": self.tasks(),
+            "shard": { "k": shard.k, "n": shard.n },
+            "tasks": rows,
+            "seed": self.seed,
+            "samples": self.samples,
+            "method": self.method.name(),
+            "bootstrap": self.bootstrap,
+            "group_by": self.speed_column(),
+            "parameters": self.varied.iter().map(|v| v.column.clone()).collect::<Vec<_>>(),
+            "outputs": self.output_columns(),
+            "statistics": self.statistic_columns(),
+            "elapsed_s": elapsed_s,
+            "complete": true,
+        })
+    }
+
+    /// `results.csv` and `manifest.json` of a shard, as files under `dir`.
+    pub fn shard_files(
+        &self,
+        dir: &std::path::Path,
+        shard: Shard,
+        rows: &[TaskRow],
+        elapsed_s: f64,
+    ) -> Vec<(std::path::PathBuf, Vec<u8>)> {
+        let m = self.manifest(shard, rows.len(), elapsed_s);
+        vec![
+            (dir.join("results.csv"), self.table_csv(rows)),
+            (
+                dir.join("manifest.json"),
+                serde_json::to_vec_pretty(&m).expect("JSON value"),
+            ),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_partition_the_tasks() {
+        assert_eq!(Shard::parse("3/7").unwrap(), Shard { k: 3, n: 7 });
+        for bad in ["7/7", "1/0", "x/2", "3", "-1/4"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+        let mut all: Vec<u64> = (0..7)
+            .flat_map(|k| Shard { k, n: 7 }.tasks(200).collect::<Vec<_>>())
+            .collect();
+        all.sort();
+        assert_eq!(all, (0..200).collect::<Vec<_>>());
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |k: &str| pairs.iter().find(|p| p.0 == k).map(|p| p.1.to_string())
+        };
+        let s = Shard::from_slurm(env(&[
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_COUNT", "8"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+        ]))
+        .unwrap();
+        assert_eq!(s, Shard { k: 4, n: 8 });
+        let e = Shard::from_slurm(env(&[("SLURM_ARRAY_TASK_ID", "5")])).unwrap_err();
+        assert!(e.to_string().contains("SLURM_ARRAY_TASK_COUNT"), "{e}");
+    }
+}
