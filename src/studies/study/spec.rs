@@ -97,7 +97,22 @@ impl Study {
     /// Parse and check study text read from `path` (relative paths resolve beside it).
     pub fn parse(text: &str, path: &Path) -> Result<Study> {
         let file = path.display().to_string();
-        let spec: StudyFile = parse_toml(text, &file)?;
+        let spec: StudyFile = parse_toml(text, &file).map_err(|e| match e {
+            VbiError::Input {
+                file,
+                line,
+                key,
+                message,
+            } => {
+                let message = match message.as_str() {
+                    "missing field `study`" => "missing the [study] table: expected [study] with seed = N (a whole number), and [vary]".to_string(),
+                    "missing field `seed`" => "missing `seed`: expected a whole number >= 0, the study's random seed".to_string(),
+                    _ => message,
+                };
+                VbiError::Input { file, line, key, message }
+            }
+            other => other,
+        })?;
         let err = |key: &str, m: String| input_error(&file, text, key, m);
         let s = &spec.study;
         let method = match (s.method.as_deref().unwrap_or("fe"), s.modes) {
@@ -271,13 +286,28 @@ impl Study {
             };
         };
         let hit = self.varied.iter().zip(values).find(|(v, _)| {
-            key == v.key || key.starts_with(&format!("{}.", v.key)) || v.key.starts_with(&key)
+            key == v.key
+                || key.starts_with(&format!("{}.", v.key))
+                || v.key.starts_with(&format!("{key}."))
         });
         match hit {
-            Some((v, x)) if !key.is_empty() => self.error(
-                &format!("vary.{}", v.key),
-                format!("{what}, {} = {x}: {message}", v.key),
-            ),
+            Some((v, x)) if !key.is_empty() => {
+                // "= -3: expected …" repeats the value just given
+                let m = message
+                    .strip_prefix("= ")
+                    .and_then(|r| r.split_once(": "))
+                    .map_or(message.as_str(), |(_, rest)| rest);
+                let hint = match v.values {
+                    Values::Random(b) if b.min.is_none() && b.max.is_none() => {
+                        "; bound the distribution with `min` and `max`"
+                    }
+                    _ => "",
+                };
+                self.error(
+                    &format!("vary.{}", v.key),
+                    format!("{what} has {} = {x}: {m}{hint}", v.key),
+                )
+            }
             _ if self.inline => self.error(&format!("case.{key}"), message),
             _ => VbiError::Input {
                 file: self.base.source.name(),

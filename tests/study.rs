@@ -1,0 +1,350 @@
+//! `vbi study` (issue 19): shards against one run, the merge's checks, the statistics of rough
+//! against smooth roads, a task re-run alone, and the study file's errors.
+
+mod common;
+use common::{scratch, vbi};
+use std::path::Path;
+
+/// A coarse, short study for tests: a 20 m bridge of 8 elements, dt = 5 ms, 5 speeds × 10
+/// class-C roads × 4 random vehicles and dampings = 200 tasks.
+const SMALL: &str = r#"
+[study]
+title = "small test study"
+seed = 19
+samples = 4
+bootstrap = 200
+
+[case.bridge]
+spans = [20.0]
+supports = ["pinned", "pinned"]
+E = 2.1e11
+I = 0.01
+mass_per_length = 5000.0
+damping_per_length = 500.0
+elements_per_span = 8
+
+[case.vehicle]
+model = "half-car"
+preset = "seed-half-car"
+
+[case.road]
+profile = "iso8608"
+class = "C"
+
+[case.run]
+dt = 0.005
+probes = [10.0]
+
+[vary]
+run.speed_kmh = { from = 40.0, to = 120.0, step = 20.0 }
+road.seed = { from = 1, count = 10 }
+vehicle.ms = { distribution = "normal", mean = 1800.0, sd = 100.0, min = 1000.0 }
+bridge.damping_per_length = { distribution = "uniform", low = 200.0, high = 800.0 }
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn run(args: &[&str]) -> String {
+    let (code, out, err) = vbi(args);
+    assert_eq!(code, 0, "vbi {args:?}: {err}");
+    out
+}
+
+#[test]
+fn seven_shards_merge_to_the_one_shard_table_and_a_missing_shard_is_named() {
+    let d = scratch("study", "shards");
+    let study = write(&d, "small.toml", SMALL);
+    assert_eq!(run(&["study", &study, "--count"]).trim(), "200");
+    let one = d.join("one").display().to_string();
+    run(&["study", &study, "--out", &one]);
+    let mut shards = Vec::new();
+    for k in 0..7 {
+        let out = d.join(format!("shard-{k}")).display().to_string();
+        run(&["study", &study, "--shard", &format!("{k}/7"), "--out", &out]);
+        shards.push(out);
+    }
+    let merged = |dirs: &[String], out: &str| {
+        let mut a = vec!["study", "merge"];
+        a.extend(dirs.iter().map(String::as_str));
+        a.extend(["--out", out]);
+        vbi(&a)
+    };
+    let (m1, m7) = (d.join("m1"), d.join("m7"));
+    assert_eq!(
+        merged(std::slice::from_ref(&one), m1.to_str().unwrap()).0,
+        0
+    );
+    assert_eq!(merged(&shards, m7.to_str().unwrap()).0, 0);
+    let t1 = std::fs::read_to_string(m1.join("results.csv")).unwrap();
+    let t7 = std::fs::read_to_string(m7.join("results.csv")).unwrap();
+    assert_eq!(t1.lines().count(), 201);
+    for (k, (a, b)) in t1.lines().zip(t7.lines()).enumerate() {
+        assert_eq!(a, b, "row {k}");
+    }
+    assert_eq!(
+        t1,
+        std::fs::read_to_string(Path::new(&one).join("results.csv")).unwrap()
+    );
+    let s1 = std::fs::read_to_string(m1.join("statistics.json")).unwrap();
+    assert_eq!(
+        s1,
+        std::fs::read_to_string(m7.join("statistics.json")).unwrap()
+    );
+    let stats: serde_json::Value = serde_json::from_str(&s1).unwrap();
+    assert_eq!(stats["by_speed"].as_array().unwrap().len(), 5);
+    assert_eq!(stats["by_speed"][0]["tasks"], 40);
+    let p = &stats["all"]["outputs"]["daf_deflection"]["p95"];
+    assert!(
+        p["ci_low"].as_f64() <= p["value"].as_f64() && p["value"].as_f64() <= p["ci_high"].as_f64()
+    );
+    for f in [
+        "daf_deflection_percentiles.png",
+        "daf_moment_percentiles.svg",
+    ] {
+        assert!(m7.join(f).exists(), "{f}");
+    }
+    // shard 3/7 left out: the merge names it and its tasks, and writes nothing
+    let mut six = shards.clone();
+    six.remove(3);
+    let (code, _, err) = merged(&six, d.join("m6").to_str().unwrap());
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("shard 3/7 not given") && err.contains("tasks 3, 10, 17"),
+        "{err}"
+    );
+    assert!(!d.join("m6").exists());
+    // a shard of another study is refused by its hash
+    let other = write(&d, "other.toml", &SMALL.replace("seed = 19", "seed = 20"));
+    let o = d.join("other").display().to_string();
+    run(&["study", &other, "--shard", "3/7", "--out", &o]);
+    six.push(o);
+    let (code, _, err) = merged(&six, d.join("m6").to_str().unwrap());
+    assert!(
+        code == 2 && err.contains("belongs to another study"),
+        "{err}"
+    );
+    // a re-run of a shard replaces its own output, but not another shard's without --force
+    run(&["study", &study, "--shard", "0/7", "--out", &shards[0]]);
+    let (code, _, err) = vbi(&["study", &study, "--shard", "1/7", "--out", &shards[0]]);
+    assert!(code == 2 && err.contains("--force"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_task_re_run_alone_gives_its_row_and_its_case_runs_in_simulate() {
+    let d = scratch("study", "alone");
+    let path = write(&d, "small.toml", SMALL);
+    let study = vbi::study::Study::load(Path::new(&path)).unwrap();
+    let rows = study
+        .run_shard(vbi::study::Shard { k: 2, n: 50 }, &|| {})
+        .unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        assert_eq!(&study.run_task(r.index).unwrap(), r);
+    }
+    // the printed case of task 52, run by `vbi simulate`, has the row's y_maxmax
+    let case = write(
+        &d,
+        "task52.toml",
+        &run(&["study", &path, "--print-case", "52"]),
+    );
+    let out = d.join("sim").display().to_string();
+    run(&["simulate", &case, "--out", &out]);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("sim/summary.json")).unwrap())
+            .unwrap();
+    let row = &rows[1];
+    assert_eq!(row.index, 52);
+    assert_eq!(s["y_maxmax_m"].as_f64(), row.outputs[0]);
+    assert_eq!(s["daf_moment"].as_f64(), row.outputs[3]);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// Mean, p50 and p95 of an output from a merged statistics document.
+fn stat(s: &serde_json::Value, out: &str, what: &str) -> f64 {
+    let o = &s["all"]["outputs"][out];
+    match what {
+        "mean" => o["mean"].as_f64().unwrap(),
+        p => o[p]["value"].as_f64().unwrap(),
+    }
+}
+
+#[test]
+fn rougher_roads_give_larger_amplification_acceleration_and_discomfort() {
+    let d = scratch("study", "classes");
+    let mut stats = Vec::new();
+    for class in ["A", "C"] {
+        let text = SMALL
+            .replace("class = \"C\"", &format!("class = \"{class}\""))
+            .replace("samples = 4", "samples = 1")
+            .replace("step = 20.0", "step = 40.0");
+        let study = write(&d, &format!("{class}.toml"), &text);
+        let (out, m) = (d.join(class), d.join(format!("{class}-m")));
+        run(&["study", &study, "--out", out.to_str().unwrap()]);
+        run(&[
+            "study",
+            "merge",
+            out.to_str().unwrap(),
+            "--out",
+            m.to_str().unwrap(),
+            "--no-plots",
+        ]);
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(m.join("statistics.json")).unwrap())
+                .unwrap();
+        assert_eq!(s["tasks"], 30);
+        stats.push(s);
+    }
+    let (a, c) = (&stats[0], &stats[1]);
+    // ISO 8608: class C has 16 times the displacement PSD of class A (4 times the amplitude);
+    // the road's share of the response, and the seats' accelerations, grow with it
+    for out in [
+        "daf_deflection",
+        "daf_moment",
+        "peak_deck_acceleration_m_s2",
+        "a_w_driver_m_s2",
+        "a_w_passenger_m_s2",
+    ] {
+        for what in ["mean", "p50", "p95"] {
+            assert!(
+                stat(c, out, what) > stat(a, out, what),
+                "{out} {what}: C {} <= A {}",
+                stat(c, out, what),
+                stat(a, out, what)
+            );
+        }
+    }
+    // a seat's a_w is dominated by the road: about 4 times larger on class C
+    let r = stat(c, "a_w_driver_m_s2", "p50") / stat(a, "a_w_driver_m_s2", "p50");
+    assert!(r > 2.0, "{r}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn study_file_errors_name_file_line_key_and_the_expected_value() {
+    let d = scratch("study", "errors");
+    let base = "[study]\nseed = 1\n[vary]\n";
+    for (body, line, key, expect) in [
+        (
+            "run.speed_kmh = { from = 40.0, to = 20.0, step = 10.0 }\n",
+            4,
+            "vary.run.speed_kmh.to",
+            "expected to >= from",
+        ),
+        (
+            "vehicle.msx = [1.0, 2.0]\n",
+            4,
+            "vary.vehicle.msx",
+            "did you mean `ms`?",
+        ),
+        (
+            "vehicle.ms = { distribution = \"normal\", mean = 1000.0, sd = -1.0 }\n",
+            4,
+            "vary.vehicle.ms.sd",
+            "expected the standard deviation > 0",
+        ),
+        (
+            "vehicle.ms = { distribution = \"gauss\", mean = 1.0, sd = 1.0 }\n",
+            4,
+            "vary.vehicle.ms.distribution",
+            "expected \"normal\", \"uniform\" or \"lognormal\"",
+        ),
+        (
+            "road.seed = { from = 1, count = 10 }\n",
+            4,
+            "vary.road.seed",
+            "expected [road] profile = \"iso8608\"",
+        ),
+        (
+            "run.speed_kmh = [40.0, -3.0]\n",
+            4,
+            "vary.run.speed_kmh",
+            "expected a finite number > 0 in km/h",
+        ),
+        (
+            "\nrun.speed_kmh = [40.0, \"x\"]\n",
+            5,
+            "vary.run.speed_kmh",
+            "expected a number",
+        ),
+        (
+            "vehicle.model = [1.0]\n",
+            4,
+            "vary.vehicle.model",
+            "only numeric keys",
+        ),
+        (
+            "bridge.E = { distribution = \"normal\", mean = 2e11, sd = 1e11 }\n",
+            4,
+            "vary.bridge.E",
+            "bound the distribution with `min` and `max`",
+        ),
+        (
+            "run.speed_kmh = 40.0\n",
+            4,
+            "vary.run.speed_kmh",
+            "expected a list [ ... ], a range",
+        ),
+    ] {
+        let f = write(&d, "bad.toml", &format!("{base}{body}"));
+        let (code, _, err) = vbi(&["study", &f, "--count"]);
+        assert_eq!(code, 2, "{body}: {err}");
+        let head = format!("{f}:{line}: `{key}`: ");
+        assert!(
+            err.contains(&head) && err.contains(expect),
+            "{body}\nwant {head} … {expect}\ngot {err}"
+        );
+    }
+    let f = write(
+        &d,
+        "bad.toml",
+        "[study]\nseed = 1\nsampels = 2\n[vary]\nrun.speed_kmh = [40.0]\n",
+    );
+    let (_, _, err) = vbi(&["study", &f]);
+    assert!(
+        err.contains(":3: `study.sampels`") && err.contains("did you mean `samples`?"),
+        "{err}"
+    );
+    let f = write(
+        &d,
+        "bad.toml",
+        "[study]\nseed = 1\n[case.bridge]\nE = -1.0\n[vary]\nrun.speed_kmh = [40.0]\n",
+    );
+    let (_, _, err) = vbi(&["study", &f]);
+    assert!(
+        err.contains(":4: `case.bridge.E`") && err.contains("expected a positive"),
+        "{err}"
+    );
+    // a base case file beside the study: its road is random, so road.seed may vary, by whole numbers
+    let seed = vbi::SEED_CASE.replace(
+        "profile = \"smooth\"",
+        "profile = \"iso8608\"\nclass = \"A\"",
+    );
+    write(&d, "rough.toml", &seed);
+    let f = write(
+        &d,
+        "bad.toml",
+        "[study]\nseed = 1\ncase = \"rough.toml\"\n[vary]\nroad.seed = [1, 2.5]\n",
+    );
+    let (_, _, err) = vbi(&["study", &f]);
+    assert!(
+        err.contains(":5: `vary.road.seed`") && err.contains("takes whole numbers"),
+        "{err}"
+    );
+    let f = write(
+        &d,
+        "ok.toml",
+        "[study]\nseed = 1\ncase = \"rough.toml\"\n[vary]\nroad.seed = [1, 2]\n",
+    );
+    assert_eq!(run(&["study", &f, "--count"]).trim(), "2");
+    let (code, _, err) = vbi(&["study", &f, "--shard", "7/7"]);
+    assert!(
+        code == 2 && err.contains("expected K/N with 0 <= K < N"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
