@@ -5,42 +5,9 @@ mod common;
 use common::{scratch, vbi};
 use std::path::Path;
 
-/// A coarse, short study for tests: a 20 m bridge of 8 elements, dt = 5 ms, 5 speeds × 10
-/// class-C roads × 4 random vehicles and dampings = 200 tasks.
-const SMALL: &str = r#"
-[study]
-title = "small test study"
-seed = 19
-samples = 4
-bootstrap = 200
-
-[case.bridge]
-spans = [20.0]
-supports = ["pinned", "pinned"]
-E = 2.1e11
-I = 0.01
-mass_per_length = 5000.0
-damping_per_length = 500.0
-elements_per_span = 8
-
-[case.vehicle]
-model = "half-car"
-preset = "seed-half-car"
-
-[case.road]
-profile = "iso8608"
-class = "C"
-
-[case.run]
-dt = 0.005
-probes = [10.0]
-
-[vary]
-run.speed_kmh = { from = 40.0, to = 120.0, step = 20.0 }
-road.seed = { from = 1, count = 10 }
-vehicle.ms = { distribution = "normal", mean = 1800.0, sd = 100.0, min = 1000.0 }
-bridge.damping_per_length = { distribution = "uniform", low = 200.0, high = 800.0 }
-"#;
+/// A coarse, short study of 200 tasks (5 speeds × 10 class-C roads × 4 random vehicle masses
+/// and bridge dampings) on a 20 m bridge of 8 elements, dt = 5 ms.
+const SMALL: &str = include_str!("studies/small.toml");
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);

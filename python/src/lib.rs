@@ -14,6 +14,8 @@ use vbi::{output, tables};
 use vbi::{BridgeModel, Method, Scenario};
 use vbi::{Case, CaseSource};
 
+mod study;
+
 // ---------------------------------------------------------------------------------------------
 // errors and the GIL
 
@@ -914,6 +916,7 @@ fn _vbi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    study::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -13,7 +13,8 @@ The same engine as the ``vbi`` command line (Rust), with results as numpy arrays
 Units are SI (m, kg, N, s, Pa, rad) except vehicle speeds, in km/h, as on the command line and in
 the case file. Deflections are upward positive; moments are M = -EI y'' (sagging negative).
 
-Functions: :func:`simulate`, :func:`sweep`, :func:`modes`, :func:`validate`; the case:
+Functions: :func:`simulate`, :func:`sweep`, :func:`modes`, :func:`validate`, and for studies
+:func:`study_tasks`, :func:`run_task`, :func:`study_table`; the case:
 :class:`Case`. Every run releases the GIL, so threads (``concurrent.futures``) run crossings in
 parallel; :class:`Case` and :class:`Result` pickle, for process pools. Errors are
 :class:`VbiError` subclasses carrying the command line's message: :class:`CaseError` (with
@@ -46,6 +47,7 @@ from ._errors import (
     VbiWarning,
 )
 from ._vbi import Case, __version__
+from ._study import run_task, study_table, study_tasks
 
 __all__ = [
     "Case",
@@ -57,6 +59,9 @@ __all__ = [
     "sweep",
     "modes",
     "validate",
+    "study_tasks",
+    "run_task",
+    "study_table",
     "VbiError",
     "CaseError",
     "UsageError",

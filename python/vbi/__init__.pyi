@@ -165,3 +165,13 @@ def validate(
     allow_large: bool = False,
 ) -> List[ValidationRow]:
     """Run the validation suite, as ``vbi validate``; returns its rows."""
+
+def study_tasks(study: PathLike) -> List[int]:
+    """The task indices 0 … n-1 of a study file (``vbi study STUDY --count``)."""
+
+def run_task(study: PathLike, index: int) -> Dict[str, Any]:
+    """Run task ``index`` of a study file (one crossing): its results row as a dict (``task``,
+    the varied keys' columns, the outputs; None for an empty cell). Releases the GIL."""
+
+def study_table(study: PathLike, rows: Sequence[Dict[str, Any]]) -> str:
+    """``results.csv`` of ``run_task`` rows, byte for byte as ``vbi study`` writes it."""

@@ -1,0 +1,46 @@
+"""Studies at scale from Python (issue 19): a study file's tasks, each one crossing, run by any
+pool or cluster, for example Dask::
+
+    from distributed import Client
+    import vbi
+    client = Client()                                   # or a cluster's scheduler address
+    tasks = vbi.study_tasks("study.toml")
+    rows = client.gather(client.map(vbi.run_task, ["study.toml"] * len(tasks), tasks))
+    open("results.csv", "w").write(vbi.study_table("study.toml", rows))
+
+Each task's parameters are a pure function of (study seed, task index), so a task gives the
+same numbers on any worker, in any order, and alone. The study file is read once per worker
+process (and again when it changes). Statistics and figures: ``vbi study merge`` on the table's
+folder, or pandas.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, List, Sequence, Union
+
+from . import _vbi
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def study_tasks(study: PathLike) -> List[int]:
+    """The task indices of the study file ``study`` (0 … n-1), as ``vbi study STUDY --count``
+    counts them. Raises CaseError (with file, line, key) for a bad study file."""
+    return _vbi.study_tasks(os.fspath(study))
+
+
+def run_task(study: PathLike, index: int) -> Dict[str, Any]:
+    """Run task ``index`` of the study file ``study``: one crossing. Returns its row of
+    ``results.csv`` as a dict: ``task``, the varied keys as columns with their units
+    (``run_speed_kmh``, ``vehicle_ms_kg``, ``road_seed``, …), and the outputs ``y_maxmax_m``,
+    ``m_maxmax_n_m``, ``daf_deflection``, ``daf_moment``, ``peak_deck_acceleration_m_s2``,
+    ``a_w_<seat>_m_s2`` and ``tyre_lift_off_t_s`` (None where the cell is empty), at full
+    precision. Releases the GIL; picklable arguments and result, for Dask and process pools."""
+    return _vbi.run_task(os.fspath(study), int(index))
+
+
+def study_table(study: PathLike, rows: Sequence[Dict[str, Any]]) -> str:
+    """``results.csv`` of ``rows`` (the dicts of :func:`run_task`, in any order), as text byte
+    for byte as ``vbi study`` and ``vbi study merge`` write it."""
+    return _vbi.study_table(os.fspath(study), list(rows))
