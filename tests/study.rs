@@ -315,3 +315,32 @@ fn study_file_errors_name_file_line_key_and_the_expected_value() {
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn the_example_and_the_readme_studies_parse() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let ex = vbi::study::Study::load(&root.join("examples/seed_roads.toml")).unwrap();
+    assert_eq!(ex.tasks(), 9 * 1000);
+    assert_eq!(ex.speed_column(), Some("run_speed_kmh"));
+    // the README's study block, read as if it lay beside the example's base case
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let start = readme
+        .find("```toml\n[study]")
+        .expect("the README's study example")
+        + 8;
+    let text = &readme[start..start + readme[start..].find("```").unwrap()];
+    let s = vbi::study::Study::parse(text, &root.join("examples/readme.toml")).unwrap();
+    assert_eq!(s.tasks(), 9 * 1000 * 3);
+    assert_eq!(s.varied.len(), 6);
+    // the slurm and parallel scripts name the example and the subcommands as they are
+    for f in [
+        "examples/slurm/study.sbatch",
+        "examples/slurm/merge.sbatch",
+        "examples/parallel.sh",
+    ] {
+        let t = std::fs::read_to_string(root.join(f)).unwrap();
+        assert!(t.contains("vbi study"), "{f}");
+    }
+    let sb = std::fs::read_to_string(root.join("examples/slurm/study.sbatch")).unwrap();
+    assert!(sb.contains("--shard slurm") && sb.contains("examples/seed_roads.toml"));
+}
