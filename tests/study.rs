@@ -344,3 +344,53 @@ fn the_example_and_the_readme_studies_parse() {
     let sb = std::fs::read_to_string(root.join("examples/slurm/study.sbatch")).unwrap();
     assert!(sb.contains("--shard slurm") && sb.contains("examples/seed_roads.toml"));
 }
+
+#[test]
+fn shard_slurm_reads_the_job_array_variables() {
+    let d = scratch("study", "slurm");
+    let study = write(&d, "small.toml", SMALL);
+    let out = d.join("s");
+    let run = |env: &[(&str, &str)]| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"));
+        c.args([
+            "study",
+            &study,
+            "--shard",
+            "slurm",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        for v in [
+            "SLURM_ARRAY_TASK_ID",
+            "SLURM_ARRAY_TASK_COUNT",
+            "SLURM_ARRAY_TASK_MIN",
+        ] {
+            c.env_remove(v);
+        }
+        c.envs(env.iter().copied());
+        c.output().unwrap()
+    };
+    // --array=1-8: task 5 is shard 4/8
+    let o = run(&[
+        ("SLURM_ARRAY_TASK_ID", "5"),
+        ("SLURM_ARRAY_TASK_COUNT", "8"),
+        ("SLURM_ARRAY_TASK_MIN", "1"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(
+        (m["shard"]["k"].as_u64(), m["shard"]["n"].as_u64()),
+        (Some(4), Some(8))
+    );
+    assert_eq!(m["tasks"], 25);
+    let table = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert!(table.lines().nth(1).unwrap().starts_with("4,"));
+    let o = run(&[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code() == Some(2) && err.contains("SLURM_ARRAY_TASK_ID is not set"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
