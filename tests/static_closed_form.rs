@@ -135,6 +135,7 @@ fn uniform_viscous_damping_is_detected_as_mass_proportional() {
             ei: EI,
             mass: 20_000.0,
             damping: 1750.0,
+            beam: Default::default(),
         },
         10,
     );

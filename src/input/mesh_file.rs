@@ -165,6 +165,7 @@ fn named_sections(
                 ei: s.e * s.i,
                 mass: s.mass_per_length,
                 damping: s.damping_per_length,
+                beam: Default::default(),
             },
         );
     }
