@@ -1,8 +1,10 @@
 //! vbi — vehicle–bridge interaction with Hermite beam finite elements.
 //!
-//! Layers, each a folder, importing only from the layers above it in this list:
-//! `model` (plain physics values) ← `input` (files into model values) ← `reference`, `results`
-//! ← `modal`, `fe` ← `studies` ← `report` ← the CLI in `main.rs`.
+//! Layers, each a folder, importing only from the layers before it in this list (checked by
+//! tests/layers.rs): `model` (plain physics values) → `reference` (closed forms), `results`
+//! (what a run produces) → `fe`, `modal` (the two solution methods) → `input` (files into a
+//! checked scenario; it asks fe about the discretisation's limits) → `samples` → `studies`
+//! (many runs) → `report` (files, figures) → the CLI in `main.rs` and `cli/`.
 
 mod error;
 mod fe;
@@ -19,18 +21,23 @@ mod studies;
 // The API: the types a study is built from, and the function families by name.
 pub use error::{Result, VbiError, EXIT_INTERRUPTED};
 pub use fe::assembly::BridgeSystem;
-pub use fe::coupled::simulate;
+pub use fe::coupled::{simulate, simulate_prepared};
 pub use fe::factor::SpdFactor;
 pub use fe::modes::ModeParams;
+/// Effective matrices factorised so far in this process (tests: a sweep factorises once).
+#[doc(hidden)]
+pub use fe::prepared::factorisations;
+pub use fe::prepared::PreparedBridge;
 pub use input::case::{Case, CaseSource, MAX_ELEMENTS, SEED_CASE};
 pub use modal::dopri::DopriParams;
-pub use modal::integrator::{simulate_modal, ModalBasis};
+pub use modal::integrator::{simulate_modal, simulate_modal_traffic, ModalBasis};
 pub use model::direction::Direction;
 pub use model::mesh::{Beam, Mesh, Section};
 pub use model::road::Road;
 pub use model::run_params::RunParams;
 pub use model::scenario::{fastest_mode, BridgeModel, Method, Scenario};
 pub use model::support::Support;
+pub use model::traffic::{Placement, Traffic};
 pub use model::vehicle::{
     self, AxleTrain, HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle,
 };
@@ -44,5 +51,14 @@ pub use input::{diagnostics, mesh_file};
 pub use progress::with_hook;
 pub use reference::{analytic, closed_form};
 pub use report::{figures, output, plot, tables};
-pub use results::{comfort, response, weighting};
+pub use results::{response, weighting};
+
+/// ISO 2631-1 measures (`results::comfort`) and the acceleration histories they read
+/// (`input::history_file`).
+pub mod comfort {
+    pub use crate::input::history_file::{
+        read_history, History, Resampling, MAX_FILE_BYTES, UNIFORM_STEP_TOLERANCE,
+    };
+    pub use crate::results::comfort::*;
+}
 pub use studies::{budget, convergence, study, validation};

@@ -82,7 +82,7 @@ mod tests {
         let sc = seed_scenario(None).unwrap();
         assert_eq!(sc.bridge.mesh, seed_mesh(100));
         assert_eq!(
-            sc.vehicle,
+            *sc.vehicle(),
             crate::model::vehicle::Vehicle::HalfCar(seed_half_car())
         );
     }

@@ -1,11 +1,13 @@
 //! The physics being simulated, as plain values: mesh and sections, supports, road, vehicles, travel, the scenario. No file is read here.
 
 pub mod direction;
+pub mod dof_map;
 pub mod hermite;
 pub mod mesh;
 pub mod road;
 pub mod run_params;
 pub mod scenario;
 pub mod support;
+pub mod traffic;
 pub mod vehicle;
 pub mod weighting;

@@ -1,10 +1,10 @@
 //! The seed paper's figures (Esmailzadeh & Jalili 2003, Figs. 3–19) from vbi's own runs.
 
 use crate::error::{Result, VbiError};
-use crate::fe::coupled::RunResult;
 use crate::model::scenario::{Method, Scenario};
 use crate::model::vehicle::{QuarterCar, Vehicle};
 use crate::report::plot::{LinePlot, Series, Waterfall};
+use crate::results::run_result::RunResult;
 use crate::studies::sweep::SweepResult;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -326,7 +326,7 @@ fn run_at(
         s.params.snapshot_every = (steps / WATERFALL_CURVES).max(1);
     }
     if let Some(v) = vehicle {
-        s.vehicle = v;
+        s.vehicles[0].vehicle = v;
     }
     s.run_with(method)
 }
@@ -348,7 +348,7 @@ pub fn sweep_figures(
         .filter(|(_, s)| s.constrains().iter().any(|c| *c) || s.springs().iter().any(|k| *k > 0.0))
         .map(|&(n, _)| mesh.nodes[n])
         .collect();
-    let sqc = match &sc.vehicle {
+    let sqc = match sc.vehicle() {
         Vehicle::HalfCar(h) => Some(Vehicle::QuarterCar(QuarterCar {
             m1: h.mt1 + h.mt2,
             m2: h.ms + h.mp1 + h.mp2,
@@ -445,7 +445,7 @@ pub fn sweep_figures(
         ),
     ];
     for (dof, name, title, yl) in dofs {
-        if let Some(k) = hist[0].vehicle_names.iter().position(|n| n == dof) {
+        if let Some(k) = hist[0].vehicle_dof(0, dof) {
             plot_series(
                 name,
                 title,

@@ -2,6 +2,7 @@
 
 pub mod budget;
 pub mod convergence;
+pub mod run;
 pub mod study;
 pub mod sweep;
 pub mod validation;

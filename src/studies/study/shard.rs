@@ -169,7 +169,7 @@ impl Study {
         let sc = crate::model::scenario::Scenario::from_case(&case, None).map_err(fail)?;
         let res = sc.run_with(self.method).map_err(fail)?;
         let sys = sc.bridge.assemble().map_err(fail)?;
-        let veh = sc.vehicle.build(sc.params.gravity);
+        let veh = sc.vehicle().build(sc.params.gravity);
         let (ys, ms) = crate::fe::statics::crossing_maxima(&sc.bridge.mesh, &sys, &veh, &sc.params)
             .map_err(fail)?;
         let mx = crate::results::response::maxima(&res);
