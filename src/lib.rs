@@ -6,6 +6,7 @@
 //! checked scenario; it asks fe about the discretisation's limits) → `samples` → `studies`
 //! (many runs) → `report` (files, figures) → the CLI in `main.rs` and `cli/`.
 
+mod campaign;
 mod error;
 mod fe;
 mod input;
@@ -82,3 +83,7 @@ pub mod comfort {
 }
 pub use studies::compare::rel_l2;
 pub use studies::{budget, convergence, crossing, figure_runs, lift_off, validation};
+/// Studies at scale: study files, shards, merge and statistics.
+pub mod study {
+    pub use crate::campaign::*;
+}

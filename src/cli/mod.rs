@@ -27,6 +27,7 @@ mod converge;
 mod modes;
 mod plot;
 mod simulate;
+mod study;
 mod sweep;
 mod validate;
 
@@ -58,6 +59,7 @@ enum Command {
     /// ISO 2631-1 ride comfort of an acceleration history: a_w, MTVV, VDV, crest factor and the
     /// comfort reactions of Annex C
     Comfort(comfort::Args),
+    Study(study::Args),
 }
 
 fn run(command: Command) -> Result<()> {
@@ -69,6 +71,7 @@ fn run(command: Command) -> Result<()> {
         Command::Plot(a) => a.run(),
         Command::Sweep(a) => a.run(),
         Command::Comfort(a) => a.run(),
+        Command::Study(a) => study::run(a),
     }
 }
 
