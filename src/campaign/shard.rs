@@ -95,10 +95,31 @@ impl Study {
             .as_ref()
             .and_then(|r| r.gravity)
             .unwrap_or(9.81);
-        self.base
-            .vehicle_model
-            .as_ref()
-            .map(|v| v.build(g).comfort_points)
+        // with [[vehicles]] the stacked system's seats, named per vehicle (`v2_seat`, …)
+        let placed: Vec<_> = self
+            .base
+            .placed_models
+            .iter()
+            .map(|p| (p.vehicle.build(g), Default::default()))
+            .map(|(v, d)| {
+                (
+                    v,
+                    crate::model::traffic::Placement {
+                        entry_time: 0.0,
+                        direction: d,
+                    },
+                )
+            })
+            .collect();
+        let several = (!placed.is_empty()).then(|| crate::model::traffic::Traffic::new(&placed));
+        several
+            .map(|t| t.system.comfort_points)
+            .or_else(|| {
+                self.base
+                    .vehicle_model
+                    .as_ref()
+                    .map(|v| v.build(g).comfort_points)
+            })
             .unwrap_or_default()
             .into_iter()
             .filter(|c| c.weighting == crate::results::weighting::Weighting::Wk)
@@ -169,9 +190,9 @@ impl Study {
         let sc = crate::model::scenario::Scenario::from_case(&case, None).map_err(fail)?;
         let res = sc.run_with(self.method).map_err(fail)?;
         let sys = sc.bridge.assemble().map_err(fail)?;
-        let veh = sc.vehicle().build(sc.params.gravity);
-        let (ys, ms) = crate::fe::statics::crossing_maxima(&sc.bridge.mesh, &sys, &veh, &sc.params)
-            .map_err(fail)?;
+        let (ys, ms) =
+            crate::fe::statics::traffic_maxima(&sc.bridge.mesh, &sys, &sc.traffic(), &sc.params)
+                .map_err(fail)?;
         let mx = crate::results::response::maxima(&res);
         let peak_acc = res
             .probe_acceleration

@@ -234,8 +234,21 @@ pub fn crossing_maxima(
     vehicle: &crate::model::vehicle::VehicleSystem,
     params: &crate::model::run_params::RunParams,
 ) -> Result<(f64, f64)> {
+    let traffic = crate::model::traffic::Traffic::single(vehicle, params.direction);
+    traffic_maxima(mesh, sys, &traffic, params)
+}
+
+/// `crossing_maxima` for several vehicles, each placed by its own entry time and direction
+/// (with one vehicle entering at 0 the same instants and positions).
+pub fn traffic_maxima(
+    mesh: &Mesh,
+    sys: &BridgeSystem,
+    traffic: &crate::model::traffic::Traffic,
+    params: &crate::model::run_params::RunParams,
+) -> Result<(f64, f64)> {
+    let vehicle = &traffic.system;
     let mut solver = StaticSolver::new(mesh, sys)?;
-    let t_exit = crate::model::run_params::exit_time(params, mesh.length() + vehicle.length())?;
+    let t_exit = traffic.exit_time(params, mesh.length())?;
     let steps = params.steps(t_exit);
     let mut f = vec![0.0; sys.size()];
     // the previous instant's solution starts the refinement of the next (the loads move
@@ -256,8 +269,9 @@ pub fn crossing_maxima(
         let t = k as f64 * params.dt;
         f.iter_mut().for_each(|v| *v = 0.0);
         loads.clear();
-        for ax in &vehicle.axles {
-            let x = params.axle_x(mesh, t, ax.offset);
+        for (a, ax) in vehicle.axles.iter().enumerate() {
+            let pl = traffic.placement(a);
+            let x = pl.position(params, mesh.start(), mesh.end(), t, ax.offset);
             if let Some(loc) = mesh.locate(x) {
                 add_point_load(mesh, sys, x, -ax.static_load, &mut f);
                 loads.push(PointLoad {

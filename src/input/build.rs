@@ -9,7 +9,6 @@ use crate::input::mesh_file;
 use crate::model::mesh::{Mesh, Section};
 use crate::model::run_params::RunParams;
 use crate::model::scenario::{fastest_mode, BridgeModel, Rayleigh, Scenario};
-use crate::model::traffic::{PlacedVehicle, Placement};
 use crate::model::vehicle::VehicleSystem;
 
 impl Rayleigh {
@@ -73,7 +72,7 @@ impl Scenario {
         use crate::error::VbiError;
         let bridge = BridgeModel::from_case(case)?;
         let vehicle = case.vehicle_model.clone().ok_or_else(|| {
-            case.error( "vehicle", "missing: a crossing needs a [vehicle] table, e.g. model = \"half-car\" with preset = \"seed-half-car\"")
+            case.error( "vehicle", "missing: a crossing needs a [vehicle] table (or [[vehicles]] tables), e.g. model = \"half-car\" with preset = \"seed-half-car\"")
         })?;
         let run = case.run.clone().unwrap_or_default();
         let speed = speed_kmh.or(run.speed_kmh).unwrap_or(72.0);
@@ -88,18 +87,6 @@ impl Scenario {
             return Err(case.error(
                 "bridge.supports",
                 format!("leave a rigid-body mode free: {mode}"),
-            ));
-        }
-        let built = vehicle.build(run.gravity.unwrap_or(9.81));
-        if matches!(vehicle, crate::model::vehicle::Vehicle::HalfCar(_))
-            && built.length() >= mesh.length()
-        {
-            return Err(case.error("vehicle.b1",
-                format!(
-                    "the half-car's wheelbase b1 + b2 = {} m is not shorter than the bridge ({} m): the seed's contact stages (eq. 21) assume both axles fit on the deck",
-                    built.length(),
-                    mesh.length()
-                ),
             ));
         }
         let deck = mesh.length();
@@ -156,26 +143,32 @@ impl Scenario {
             VbiError::Input { key, message, .. } => case.error(&key, message),
             other => other,
         })?;
+        let vehicles = crate::input::traffic_build::placed(case, &vehicle, &params);
+        crate::input::traffic_build::check(case, &vehicles, mesh, params.gravity)?;
+        let built: Vec<_> = vehicles
+            .iter()
+            .map(|v| (v.vehicle.build(params.gravity), v.placement))
+            .collect();
+        let traffic = crate::model::traffic::Traffic::new(&built);
         // a decelerating vehicle must still leave the bridge
-        crate::model::run_params::exit_time(&params, mesh.length() + built.length()).map_err(
-            |e| match e {
+        traffic
+            .exit_time(&params, mesh.length())
+            .map_err(|e| match e {
                 VbiError::Input { key, message, .. } => case.error(&key, message),
                 other => other,
-            },
-        )?;
+            })?;
         let steps_on_deck = crate::model::run_params::check_resolution(&params, mesh.length())
             .map_err(|e| match e {
                 VbiError::Input { key, message, .. } => case.error(&key, message),
                 other => other,
             })?;
-        let warnings = warnings(&params, mesh, &built, steps_on_deck);
-        let placement = Placement {
-            entry_time: 0.0,
-            direction: params.direction,
-        };
+        let mut warnings = warnings(&params, mesh, &traffic.system, steps_on_deck);
+        warnings.extend(crate::input::traffic_build::overlaps(
+            case, &vehicles, &params,
+        ));
         Ok(Scenario {
             bridge,
-            vehicles: vec![PlacedVehicle { vehicle, placement }],
+            vehicles,
             road,
             params,
             warnings,

@@ -33,11 +33,17 @@ pub struct Case {
     pub bridge: BridgeSpec,
     /// `[vehicle]`: `model`, optional `preset`, and the model's keys (parsed by `vehicle`)
     pub vehicle: Option<toml::Table>,
+    /// `[[vehicles]]`: several vehicles, each a `[vehicle]` table plus `entry_time` (s) and
+    /// `direction`; not together with `[vehicle]`
+    pub vehicles: Option<Vec<toml::Table>>,
     pub road: Option<RoadSpec>,
     pub run: Option<RunSpec>,
     /// The parsed vehicle (not a file key).
     #[serde(skip)]
     pub vehicle_model: Option<crate::model::vehicle::Vehicle>,
+    /// The parsed `[[vehicles]]` tables (empty with `[vehicle]`); `vehicle_model` is the first.
+    #[serde(skip)]
+    pub placed_models: Vec<crate::input::vehicle_spec::PlacedSpec>,
     /// `[validation]`: allowed (and read by `validation.rs`) only in a suite file.
     #[serde(default)]
     pub validation: Option<de::IgnoredAny>,
@@ -205,6 +211,22 @@ impl Case {
         case.validate(text)?;
         if let Some(t) = &case.vehicle {
             case.vehicle_model = Some(crate::input::vehicle_spec::from_table(t, &name, text)?);
+        }
+        if let Some(list) = &case.vehicles {
+            if case.vehicle.is_some() {
+                return Err(case.error(
+                    "vehicles",
+                    "and [vehicle] are both given: expected one [vehicle] table or [[vehicles]] tables, not both",
+                ));
+            }
+            if list.is_empty() {
+                return Err(case.error("vehicles", "is empty: expected at least one vehicle"));
+            }
+            for (k, t) in list.iter().enumerate() {
+                let placed = crate::input::vehicle_spec::placed_from_table(t, k, &name, text)?;
+                case.placed_models.push(placed);
+            }
+            case.vehicle_model = Some(case.placed_models[0].vehicle.clone());
         }
         case.validate_run(text)?;
         Ok(case)

@@ -10,5 +10,6 @@ pub mod mesh_file;
 pub mod read;
 pub mod road_table;
 pub mod support_spec;
+pub mod traffic_build;
 pub mod train_table;
 pub mod vehicle_spec;

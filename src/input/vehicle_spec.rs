@@ -6,19 +6,26 @@ use crate::error::{Result, VbiError};
 use crate::input::diagnostics::{key_line, plain_types, with_suggestion};
 use crate::model::vehicle::{preset_names, AxleTrain, ParamError, Vehicle};
 
-/// Where the `[vehicle]` table is: the case's name (for messages and relative paths) and text.
+/// Where the vehicle's table is: the case's name (for messages and relative paths) and text,
+/// the table's name in messages (`vehicle`, or `vehicles[2]` for the second `[[vehicles]]`
+/// table, 1-based like the output names `v2_…`) and its path for `key_line` (0-based).
 struct At<'a> {
     file: &'a str,
     text: &'a str,
+    name: String,
+    path: String,
 }
 
 impl At<'_> {
-    /// An input error about `vehicle.<key>` at the key's line.
+    /// An input error about `<table>.<key>` at the key's line (the table's line when the key
+    /// is absent).
     fn err(&self, key: &str, message: String) -> VbiError {
+        let line = key_line(self.text, &format!("{}.{key}", self.path))
+            .or_else(|| key_line(self.text, &self.path));
         VbiError::Input {
             file: self.file.to_string(),
-            line: key_line(self.text, &format!("vehicle.{key}")),
-            key: format!("vehicle.{key}"),
+            line,
+            key: format!("{}.{key}", self.name),
             message,
         }
     }
@@ -31,7 +38,73 @@ impl At<'_> {
 
 /// Parse and validate the `[vehicle]` table of the case `file` (its text `text`).
 pub fn from_table(table: &toml::Table, file: &str, text: &str) -> Result<Vehicle> {
-    let at = At { file, text };
+    let at = At {
+        file,
+        text,
+        name: "vehicle".into(),
+        path: "vehicle".into(),
+    };
+    from_table_at(table, &at)
+}
+
+/// One `[[vehicles]]` table of a case: the `index`-th (0-based), named `vehicles[index + 1]`
+/// in messages; `entry_time` (s, ≥ 0, default 0) and `direction` (default `run.direction`)
+/// beside the model's keys.
+pub fn placed_from_table(
+    table: &toml::Table,
+    index: usize,
+    file: &str,
+    text: &str,
+) -> Result<PlacedSpec> {
+    let at = At {
+        file,
+        text,
+        name: format!("vehicles[{}]", index + 1),
+        path: format!("vehicles[{index}]"),
+    };
+    let mut keys = table.clone();
+    let entry_time =
+        match keys.remove("entry_time") {
+            None => None,
+            Some(v) => match v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) {
+                Some(t) if t.is_finite() && t >= 0.0 => Some(t),
+                _ => return Err(at.err(
+                    "entry_time",
+                    format!(
+                        "= {v}: expected a time ≥ 0 s (when the first axle reaches its entry end)"
+                    ),
+                )),
+            },
+        };
+    let direction = match keys.remove("direction") {
+        None => None,
+        Some(v) => Some(
+            v.clone()
+                .try_into::<crate::model::direction::Direction>()
+                .map_err(|_| {
+                    at.err(
+                        "direction",
+                        format!("= {v}: expected \"left-to-right\" or \"right-to-left\""),
+                    )
+                })?,
+        ),
+    };
+    Ok(PlacedSpec {
+        vehicle: from_table_at(&keys, &at)?,
+        entry_time,
+        direction,
+    })
+}
+
+/// A `[[vehicles]]` table parsed: its model and, when given, its entry time (s) and direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedSpec {
+    pub vehicle: Vehicle,
+    pub entry_time: Option<f64>,
+    pub direction: Option<crate::model::direction::Direction>,
+}
+
+fn from_table_at(table: &toml::Table, at: &At) -> Result<Vehicle> {
     let names = Vehicle::NAMES.join(" | ");
     let model = match table.get("model") {
         Some(toml::Value::String(s)) => s.clone(),
@@ -52,9 +125,9 @@ pub fn from_table(table: &toml::Table, file: &str, text: &str) -> Result<Vehicle
     keys.remove("model");
     keys.remove("preset");
     let v = if model == "axle-train" {
-        Vehicle::AxleTrain(train(&keys, preset.as_deref(), &at)?)
+        Vehicle::AxleTrain(train(&keys, preset.as_deref(), at)?)
     } else if Vehicle::NAMES.contains(&model.as_str()) {
-        from_keys(&model, preset.as_deref(), keys, &at)?
+        from_keys(&model, preset.as_deref(), keys, at)?
     } else {
         return Err(at.err(
             "model",

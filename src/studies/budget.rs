@@ -158,9 +158,10 @@ struct Shape {
 
 fn shape(sc: &Scenario) -> Result<Shape> {
     let p = &sc.params;
-    let veh = sc.vehicle().build(p.gravity);
+    let traffic = sc.traffic();
+    let veh = &traffic.system;
     let mesh = &sc.bridge.mesh;
-    let t_exit = crate::model::run_params::exit_time(p, mesh.length() + veh.length())?;
+    let t_exit = traffic.exit_time(p, mesh.length())?;
     let duration = t_exit + p.after_exit;
     let steps = p.steps(duration) as f64;
     let (np, nv, na) = (

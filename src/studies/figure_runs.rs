@@ -147,7 +147,12 @@ pub fn figure_runs(sc: &Scenario, method: Method, speeds: &FigureSpeeds) -> Resu
     let nh = speeds.history.len();
     let (crit_d, crit_m) = (speeds.critical_deflection, speeds.critical_moment);
     let moment_apart = (crit_m - crit_d).abs() > 0.05;
-    let sqc = sqc_vehicle(sc.vehicle());
+    // the SQC comparison swaps the vehicle for its sprung-mass equivalent: one vehicle only
+    let sqc = if sc.vehicles.len() == 1 {
+        sqc_vehicle(sc.vehicle())
+    } else {
+        None
+    };
     // the history speeds, the SQC, then the waterfalls
     let mut jobs: Vec<(f64, Option<Vehicle>, bool)> =
         speeds.history.iter().map(|&v| (v, None, false)).collect();
