@@ -63,19 +63,20 @@ pub fn placed_from_table(
         path: format!("vehicles[{index}]"),
     };
     let mut keys = table.clone();
-    let entry_time =
-        match keys.remove("entry_time") {
-            None => None,
-            Some(v) => match v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) {
-                Some(t) if t.is_finite() && t >= 0.0 => Some(t),
-                _ => return Err(at.err(
+    let entry_time = match keys.remove("entry_time") {
+        None => None,
+        Some(v) => match v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) {
+            Some(t) if t.is_finite() && t >= 0.0 => Some(t),
+            _ => {
+                return Err(at.err(
                     "entry_time",
                     format!(
                         "= {v}: expected a time ≥ 0 s (when the first axle reaches its entry end)"
                     ),
-                )),
-            },
-        };
+                ))
+            }
+        },
+    };
     let direction = match keys.remove("direction") {
         None => None,
         Some(v) => Some(

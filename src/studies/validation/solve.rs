@@ -44,18 +44,26 @@ fn modes_of(spec: &str, what: &str) -> Result<usize> {
         })
 }
 
-/// Frýba's series for the scenario (moving forces on a uniform hinged single span).
+/// Frýba's series for the scenario (moving forces on a uniform hinged single span); several
+/// vehicles superpose, each shifted by its entry time and mirrored when it enters from the
+/// right (the hinged uniform beam is symmetric).
 fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
+    use crate::model::direction::Direction;
     let mesh = &sc.bridge.mesh;
-    let (loads, offsets) = match sc.vehicle() {
-        Vehicle::MovingForce(mf) => (&mf.loads, &mf.offsets),
-        Vehicle::AxleTrain(t) => (&t.loads, &t.offsets),
-        _ => {
-            return Err(VbiError::Usage(
-                "closed-form reference: only for model = \"moving-force\" or \"axle-train\"".into(),
-            ))
-        }
-    };
+    let mut forces = Vec::new();
+    for v in &sc.vehicles {
+        let (loads, offsets) =
+            match &v.vehicle {
+                Vehicle::MovingForce(mf) => (&mf.loads, &mf.offsets),
+                Vehicle::AxleTrain(t) => (&t.loads, &t.offsets),
+                _ => return Err(VbiError::Usage(
+                    "closed-form reference: only for model = \"moving-force\" or \"axle-train\""
+                        .into(),
+                )),
+            };
+        forces.push((loads, offsets, v.placement));
+    }
+    let several = forces.len() > 1;
     let b = crate::modal::integrator::ModalBasis::for_mesh(mesh, 1)?;
     if crate::reference::closed_form::SingleSpan::from_ends(mesh.supports[0].1, mesh.supports[1].1)
         != Some(crate::reference::closed_form::SingleSpan::PinnedPinned)
@@ -71,34 +79,55 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
         damping: b.c,
     };
     let p = &sc.params;
-    let t_exit = crate::model::run_params::exit_time(
-        p,
-        b.length + offsets.iter().cloned().fold(0.0, f64::max),
-    )?;
+    let t_exit = sc.traffic().exit_time(p, b.length)?;
     let steps = p.steps(t_exit + p.after_exit);
     let times: Vec<f64> = (0..=steps).map(|k| k as f64 * p.dt).collect();
-    // Frýba's series runs left to right; the hinged uniform beam is symmetric, so a crossing
-    // from the right is the same series at the mirrored probe
-    let x = match p.direction {
-        crate::model::direction::Direction::LeftToRight => p.probes[0] - mesh.start(),
-        crate::model::direction::Direction::RightToLeft => mesh.end() - p.probes[0],
+    // Frýba's series runs left to right; a crossing from the right is the same series at the
+    // mirrored point
+    let probe = |d: Direction| match d {
+        Direction::LeftToRight => p.probes[0] - mesh.start(),
+        Direction::RightToLeft => mesh.end() - p.probes[0],
     };
-    let defl = |x: f64, t: f64| {
-        analytic::moving_forces_deflection(&beam, loads, offsets, p.speed, modes, x, t)
+    // the maxima scan every node, a set symmetric for one vehicle (left unmirrored as before)
+    let node = |xd: f64, d: Direction| match d {
+        Direction::RightToLeft if several => b.length - xd,
+        _ => xd,
     };
-    let mom = |x: f64, t: f64| {
-        analytic::moving_forces_moment(&beam, loads, offsets, p.speed, modes, x, t)
+    let sum = |series: fn(&HingedBeam, &[f64], &[f64], f64, usize, f64, f64) -> f64,
+               x: &dyn Fn(Direction) -> f64,
+               t: f64| {
+        forces
+            .iter()
+            .map(|(loads, offsets, pl)| {
+                series(
+                    &beam,
+                    loads,
+                    offsets,
+                    p.speed,
+                    modes,
+                    x(pl.direction),
+                    t - pl.entry_time,
+                )
+            })
+            .sum::<f64>()
     };
+    let (defl, mom) = (
+        analytic::moving_forces_deflection
+            as fn(&HingedBeam, &[f64], &[f64], f64, usize, f64, f64) -> f64,
+        analytic::moving_forces_moment
+            as fn(&HingedBeam, &[f64], &[f64], f64, usize, f64, f64) -> f64,
+    );
     let (mut ym, mut mm) = (0.0f64, 0.0f64);
     for &t in times.iter().step_by(5) {
         for &xn in &mesh.nodes {
-            ym = ym.max(defl(xn - mesh.start(), t).abs());
-            mm = mm.max(mom(xn - mesh.start(), t).abs());
+            let at = |d| node(xn - mesh.start(), d);
+            ym = ym.max(sum(defl, &at, t).abs());
+            mm = mm.max(sum(mom, &at, t).abs());
         }
     }
     Ok(Solved {
-        deflection: times.iter().map(|&t| defl(x, t)).collect(),
-        moment: times.iter().map(|&t| mom(x, t)).collect(),
+        deflection: times.iter().map(|&t| sum(defl, &probe, t)).collect(),
+        moment: times.iter().map(|&t| sum(mom, &probe, t)).collect(),
         body: vec![],
         contact: vec![],
         y_maxmax: ym,
@@ -111,13 +140,14 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
 fn quasi_static(sc: &Scenario) -> Result<Solved> {
     let mesh = &sc.bridge.mesh;
     let sys = sc.bridge.assemble()?;
-    let veh = sc.vehicle().build(sc.params.gravity);
+    let traffic = sc.traffic();
+    let veh = &traffic.system;
     // refined static solves (statics::StaticSolver), each instant starting from the last
     let mut solver = crate::fe::statics::StaticSolver::new(mesh, &sys)
         .map_err(|e| VbiError::Numerical(format!("static reference: {e}")))?;
     let mut recovery = crate::fe::recovery::Recovery::new(mesh, &sys);
     let p = &sc.params;
-    let t_exit = crate::model::run_params::exit_time(p, mesh.length() + veh.length())?;
+    let t_exit = traffic.exit_time(p, mesh.length())?;
     let steps = p.steps(t_exit + p.after_exit);
     let mut out = Solved {
         times: vec![],
@@ -142,8 +172,10 @@ fn quasi_static(sc: &Scenario) -> Result<Solved> {
         let t = k as f64 * p.dt;
         f.iter_mut().for_each(|v| *v = 0.0);
         loads.clear();
-        for ax in &veh.axles {
-            let x = p.axle_x(mesh, t, ax.offset);
+        for (a, ax) in veh.axles.iter().enumerate() {
+            let x = traffic
+                .placement(a)
+                .position(p, mesh.start(), mesh.end(), t, ax.offset);
             if let Some(loc) = mesh.locate(x) {
                 crate::fe::statics::add_point_load(mesh, &sys, x, -ax.static_load, &mut f);
                 loads.push(crate::fe::recovery::PointLoad {

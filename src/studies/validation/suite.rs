@@ -63,6 +63,14 @@ pub const EMBEDDED_SUITE: &[(&str, &str)] = &[
         "07-right-to-left.toml",
         include_str!("../../../validation/suite/07-right-to-left.toml"),
     ),
+    (
+        "08-two-half-cars.toml",
+        include_str!("../../../validation/suite/08-two-half-cars.toml"),
+    ),
+    (
+        "09-meeting-forces.toml",
+        include_str!("../../../validation/suite/09-meeting-forces.toml"),
+    ),
 ];
 
 /// Where `validate` without `--suite` reads its cases.
