@@ -57,7 +57,7 @@ impl Args {
         let mx = vbi::response::maxima(&res);
         say!(
             "{} at {speed_kmh} km/h on {}, {}: {} elements, dt = {} s, {} steps in {:.3} s",
-            sc.vehicle().name(),
+            sc.vehicles_name(),
             super::case_name(&case),
             method.name(),
             sc.bridge.mesh.element_count(),

@@ -97,7 +97,7 @@ impl Args {
         };
         say!(
             "{} over {}..{} km/h (step {}), {}: {} runs in {:.2} s",
-            sc.vehicle().name(),
+            sc.vehicles_name(),
             params.from_kmh,
             params.to_kmh,
             params.step_kmh,

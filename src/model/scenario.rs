@@ -91,6 +91,17 @@ impl Scenario {
         &self.vehicles[0].vehicle
     }
 
+    /// The vehicle's name, or with several "2 vehicles (half-car, moving-force)".
+    pub fn vehicles_name(&self) -> String {
+        match self.vehicles.as_slice() {
+            [one] => one.vehicle.name().to_string(),
+            all => {
+                let names: Vec<_> = all.iter().map(|v| v.vehicle.name().to_string()).collect();
+                format!("{} vehicles ({})", all.len(), names.join(", "))
+            }
+        }
+    }
+
     /// All vehicles built at the run's gravity and stacked into one system.
     pub fn traffic(&self) -> Traffic {
         let built: Vec<_> = self

@@ -42,7 +42,12 @@ impl Curve {
                 r.vehicle[k].clone()
             }
             Curve::Seat(name) => {
-                let c = r.comfort_points.iter().find(|c| c.name == name)?;
+                // with several vehicles, the first vehicle's seat
+                let v1 = format!("v1_{name}");
+                let c = r
+                    .comfort_points
+                    .iter()
+                    .find(|c| c.name == name || c.name == v1)?;
                 r.vehicle_acceleration[c.dof].clone()
             }
             Curve::MaxDeflection => first(&r.deflection_max_x),

@@ -167,17 +167,20 @@ fn evaluate_on(
     s.params.speed = kmh / 3.6;
     s.params.histories = false;
     let mut r = s.run_on(prepared, method)?;
-    // only the seats are rated in a sweep (the filter costs about 2 ms a point and run)
+    // only the seats are rated in a sweep (the filter costs about 2 ms a point and run); with
+    // several vehicles, the first vehicle's seats (`v1_driver`, `v1_passenger`)
+    let v1 = if sc.vehicles.len() > 1 { "v1_" } else { "" };
+    let (driver, passenger) = (format!("{v1}driver"), format!("{v1}passenger"));
     r.comfort_points
-        .retain(|c| c.name == "driver" || c.name == "passenger");
+        .retain(|c| c.name == driver || c.name == passenger);
     let rated = crate::results::ride::ride_comfort(&r).unwrap_or_default();
     Ok(SweepPoint {
         speed_kmh: kmh,
         maxima: maxima(&r),
         contact_loss: r.contact_loss,
         refined: false,
-        a_w_driver: crate::results::ride::a_w(&rated, "driver"),
-        a_w_passenger: crate::results::ride::a_w(&rated, "passenger"),
+        a_w_driver: crate::results::ride::a_w(&rated, &driver),
+        a_w_passenger: crate::results::ride::a_w(&rated, &passenger),
     })
 }
 

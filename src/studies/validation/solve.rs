@@ -44,6 +44,9 @@ fn modes_of(spec: &str, what: &str) -> Result<usize> {
         })
 }
 
+/// One of Frýba's series (`analytic::moving_forces_deflection` or `_moment`).
+type Series = fn(&HingedBeam, &[f64], &[f64], f64, usize, f64, f64) -> f64;
+
 /// Frýba's series for the scenario (moving forces on a uniform hinged single span); several
 /// vehicles superpose, each shifted by its entry time and mirrored when it enters from the
 /// right (the hinged uniform beam is symmetric).
@@ -93,9 +96,7 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
         Direction::RightToLeft if several => b.length - xd,
         _ => xd,
     };
-    let sum = |series: fn(&HingedBeam, &[f64], &[f64], f64, usize, f64, f64) -> f64,
-               x: &dyn Fn(Direction) -> f64,
-               t: f64| {
+    let sum = |series: Series, x: &dyn Fn(Direction) -> f64, t: f64| {
         forces
             .iter()
             .map(|(loads, offsets, pl)| {
@@ -112,10 +113,8 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
             .sum::<f64>()
     };
     let (defl, mom) = (
-        analytic::moving_forces_deflection
-            as fn(&HingedBeam, &[f64], &[f64], f64, usize, f64, f64) -> f64,
-        analytic::moving_forces_moment
-            as fn(&HingedBeam, &[f64], &[f64], f64, usize, f64, f64) -> f64,
+        analytic::moving_forces_deflection as Series,
+        analytic::moving_forces_moment as Series,
     );
     let (mut ym, mut mm) = (0.0f64, 0.0f64);
     for &t in times.iter().step_by(5) {
