@@ -608,13 +608,8 @@ fn simulate<'py>(
             warnings.push(w);
         }
         let res = sc.run_with(method)?;
-        let sys = sc.bridge.assemble()?;
-        let statics = vbi::statics::crossing_maxima(
-            &sc.bridge.mesh,
-            &sys,
-            &sc.vehicle().build(sc.params.gravity),
-            &sc.params,
-        )?;
+        // the quasi-static maxima of all the case's vehicles
+        let statics = vbi::crossing::quasi_static_maxima(&sc)?;
         if let Some(c) = res.contact_loss {
             warnings.push(format!("tyre {} would leave the road (tensile contact force) first at t = {:.4} s, x = {:.3} m", c.axle + 1, c.t, c.x));
         }
