@@ -35,7 +35,7 @@ pub use modal::integrator::{simulate_modal, simulate_modal_traffic, ModalBasis};
 pub use model::direction::Direction;
 pub use model::mesh::{Beam, Mesh, Section};
 pub use model::road::Road;
-pub use model::run_params::RunParams;
+pub use model::run_params::{ContactModel, RunParams};
 pub use model::scenario::{fastest_mode, BridgeModel, Method, Scenario};
 pub use model::support::Support;
 pub use model::traffic::{Placement, Traffic};

@@ -68,6 +68,14 @@ pub fn simulate_prepared(
         for a in 0..stepper.forces.len() {
             rec.contact_force(a, t, stepper.axle_x(t, a), stepper.forces[a]);
         }
+        if let Some(fl) = &stepper.flight {
+            for (a, &te) in fl.event_t.iter().enumerate() {
+                if !te.is_nan() {
+                    rec.contact_event(a, te, stepper.axle_x(te, a), fl.airborne[a]);
+                }
+            }
+            rec.landing_forces(&stepper.forces);
+        }
         if params.record_energy {
             rec.energy(stepper.energy());
         }

@@ -8,6 +8,7 @@ pub mod coupling;
 pub mod element;
 pub mod factor;
 pub mod factor_error;
+pub mod flight;
 pub mod modes;
 pub mod newmark;
 pub mod prepared;

@@ -12,11 +12,12 @@ use crate::error::{Result, VbiError};
 use crate::fe::contact::ContactPoint;
 use crate::fe::coupling::{initial_acceleration, ContactTerms};
 use crate::fe::factor::SpdFactor;
+use crate::fe::flight::{Flight, MAX_SWITCHES};
 use crate::fe::newmark::Newmark;
 use crate::fe::prepared::PreparedBridge;
 use crate::fe::recovery::PointLoad;
 use crate::model::road::{Road, RoadValue};
-use crate::model::run_params::RunParams;
+use crate::model::run_params::{ContactModel, RunParams};
 use crate::model::traffic::Traffic;
 use crate::model::vehicle::{Contact, VehicleSystem};
 use nalgebra::DMatrix;
@@ -63,6 +64,10 @@ pub struct Stepper<'a> {
     dz0: Vec<f64>,
     zres: Vec<f64>,
     dz: Vec<f64>,
+    /// unilateral contact (`None`: bonded tyres)
+    pub flight: Option<Flight>,
+    /// per axle: an airborne tyre's compression P + k_t (w − z_j), N
+    gap: Vec<f64>,
 }
 
 impl<'a> Stepper<'a> {
@@ -124,7 +129,12 @@ impl<'a> Stepper<'a> {
             dz0: vec![0.0; nv],
             zres: vec![0.0; nv],
             dz: vec![0.0; nv],
+            flight: None,
+            gap: vec![0.0; na],
         };
+        if params.contact == ContactModel::Unilateral {
+            s.flight = Some(Flight::new(vehicle, &s.av, &s.av_inv, nm.a1, n));
+        }
         let x_start: Vec<f64> = (0..na).map(|a| s.axle_x(0.0, a)).collect();
         initial_acceleration(mesh, sys, vehicle, |a| x_start[a], &mut s.ydd)?;
         for (a, &x) in x_start.iter().enumerate() {
@@ -156,8 +166,40 @@ impl<'a> Stepper<'a> {
         self.traffic.placements[0].position(self.params, mesh.start(), mesh.end(), t, 0.0)
     }
 
-    /// Advance from step − 1 to `step` (t = step dt). Allocates nothing.
+    /// Advance from step − 1 to `step` (t = step dt). Allocates nothing. With unilateral
+    /// contact a step in which a tyre leaves or meets the road is taken again with the new
+    /// contact set (`flight.rs`).
     pub fn step(&mut self, step: usize) -> Result<()> {
+        let Some(mut fl) = self.flight.take() else {
+            return self.advance(step);
+        };
+        let t = step as f64 * self.params.dt;
+        fl.save([&self.y, &self.yd, &self.ydd, &self.z, &self.zd, &self.zdd]);
+        let mut out = Ok(());
+        for _ in 0..=MAX_SWITCHES {
+            self.flight = Some(fl);
+            out = self.advance(step);
+            fl = self.flight.take().expect("put back above");
+            if out.is_err() || !fl.check(t, self.params.dt, &self.forces, &self.gap) {
+                break;
+            }
+            fl.restore([
+                &mut self.y,
+                &mut self.yd,
+                &mut self.ydd,
+                &mut self.z,
+                &mut self.zd,
+                &mut self.zdd,
+            ]);
+            fl.matrices(&mut self.av, &mut self.av_inv);
+        }
+        fl.accept(&self.forces, &self.gap);
+        self.flight = Some(fl);
+        out
+    }
+
+    /// One Newmark step with the current contact set.
+    fn advance(&mut self, step: usize) -> Result<()> {
         let t = step as f64 * self.params.dt;
         let singular = || {
             VbiError::Numerical(format!(
@@ -262,6 +304,13 @@ impl<'a> Stepper<'a> {
             tm.on[a] = cp;
             self.road_v[a] = self.road.at(x - x0, deck);
             tm.kappa[a] = 0.0;
+            if let (Some(fl), Contact::Tyre { dof, damping, .. }) = (&self.flight, ax.contact) {
+                if fl.airborne[a] {
+                    // no tyre force: take its dashpot out of −C_v ż* and its static load off
+                    self.rv[dof] += damping * self.zds[dof] - ax.static_load;
+                    continue;
+                }
+            }
             let Some(c) = cp else { continue };
             let [r, r1, r2] = self.road_v[a];
             // load on the bridge = −nₐ (Pₐ + extra); extra collects the known part of eqs. 2–4
@@ -382,6 +431,14 @@ impl<'a> Stepper<'a> {
             let (v, acc) = (pl.velocity_x(p, t), pl.acceleration_x(p));
             let conv = if p.convective { v } else { 0.0 };
             let [r, r1, r2] = self.road_v[a];
+            if let (Some(fl), Contact::Tyre { dof, stiffness, .. }) = (&self.flight, ax.contact) {
+                if fl.airborne[a] {
+                    let w = self.terms.on[a].map_or(0.0, |c| c.dot(&c.n, y) + r);
+                    self.gap[a] = ax.static_load + stiffness * (w - z[dof]);
+                    self.forces[a] = 0.0;
+                    continue;
+                }
+            }
             self.forces[a] = ax.static_load
                 + match (ax.contact, self.terms.on[a]) {
                     (Contact::Force, _) => 0.0,

@@ -151,6 +151,7 @@ impl Scenario {
             envelope_spacing: None,
             direction: run.direction.unwrap_or_default(),
             refine: None,
+            contact: run.contact.unwrap_or_default(),
         };
         params.validate().map_err(|e| match e {
             VbiError::Input { key, message, .. } => case.error(&key, message),

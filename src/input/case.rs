@@ -135,6 +135,8 @@ pub struct RunSpec {
     pub convective: Option<bool>,
     /// "left-to-right" (default) or "right-to-left"
     pub direction: Option<crate::model::direction::Direction>,
+    /// "bonded" (default) or "unilateral": may a tyre leave the road
+    pub contact: Option<crate::model::run_params::ContactModel>,
 }
 
 /// `[bridge.rayleigh]`: `alpha` (1/s) and/or `beta` (s), or `ratio` with `modes = [i, j]`.

@@ -36,6 +36,20 @@ pub struct RunParams {
     /// refine each step's solve (iterative refinement with a deformation-form residual):
     /// `None` decides from the bridge's measured round-off (`coupled::REFINE_ABOVE`)
     pub refine: Option<bool>,
+    /// how tyres meet the road: glued (`Bonded`, the seed's model) or able to leave it
+    pub contact: ContactModel,
+}
+
+/// `run.contact`: whether a tyre may leave the road.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactModel {
+    /// tyres stay glued to the road; a tensile tyre force is only reported (`ContactLoss`)
+    #[default]
+    Bonded,
+    /// a tyre whose force would become tensile leaves the road and lands when its
+    /// compression is positive again (`fe/stepper.rs`)
+    Unilateral,
 }
 
 impl RunParams {
@@ -92,6 +106,7 @@ impl Default for RunParams {
             envelope_spacing: None,
             direction: Direction::LeftToRight,
             refine: None,
+            contact: ContactModel::Bonded,
         }
     }
 }

@@ -272,6 +272,22 @@ pub fn run_summary(
         "contact_loss": loss,
         "probes": probes,
     });
+    if let Some(flights) = &res.airborne {
+        // unilateral contact only: each tyre's flights and the peak force after each landing
+        let f: Vec<serde_json::Value> = flights
+            .iter()
+            .map(|i| {
+                serde_json::json!({
+                    "axle": i.axle + 1,
+                    "t_off_s": i.t_off, "x_off_m": i.x_off,
+                    "t_land_s": i.t_land, "x_land_m": i.x_land,
+                    "landing_peak_force_n": i.t_land.map(|_| i.landing_peak),
+                })
+            })
+            .collect();
+        summary["airborne"] = serde_json::json!(f);
+        summary["airborne_s"] = serde_json::json!(res.airborne_time());
+    }
     if let Some((ys, ms)) = statics {
         summary["static_y_maxmax_m"] = serde_json::json!(ys);
         summary["static_m_maxmax_n_m"] = serde_json::json!(ms);
@@ -304,7 +320,7 @@ pub fn sweep_table(res: &SweepResult) -> Vec<Column<'static>> {
     let col = |name: &str, f: &dyn Fn(&crate::studies::sweep::SweepPoint) -> f64, format| {
         Column::owned(name, all.iter().map(f).collect(), format)
     };
-    vec![
+    let mut cols = vec![
         col("speed_kmh", &|p| p.speed_kmh, Plain),
         col("y_maxmax_m", &|p| p.maxima.deflection.value, Sci9),
         col("x_maxmax_m", &|p| p.maxima.deflection.x, Plain),
@@ -335,7 +351,15 @@ pub fn sweep_table(res: &SweepResult) -> Vec<Column<'static>> {
             name: "a_w_passenger_m_s2".into(),
             values: Values::Optional(all.iter().map(|p| p.a_w_passenger).collect(), Sci9),
         },
-    ]
+    ];
+    // unilateral contact only: the tyres' total time in the air per speed
+    if all.iter().any(|p| p.airborne_s.is_some()) {
+        cols.push(Column {
+            name: "airborne_s".into(),
+            values: Values::Optional(all.iter().map(|p| p.airborne_s).collect(), Fixed6),
+        });
+    }
+    cols
 }
 
 /// The `summary.json` document of a sweep by `method` (its name, e.g. "fe").

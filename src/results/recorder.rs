@@ -4,9 +4,10 @@
 //! maxima over x per step (§5 step 2), snapshots, energy and contact loss. A new output
 //! quantity is added here once.
 
+use crate::model::run_params::ContactModel;
 use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
-use crate::results::run_result::{ContactLoss, Extremes, RunResult};
+use crate::results::run_result::{AirborneInterval, ContactLoss, Extremes, RunResult};
 
 /// One probe's reading at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -104,6 +105,7 @@ impl Recorder {
                 .map(|_| Vec::with_capacity(points.len()))
                 .collect(),
             contact_loss: None,
+            airborne: (params.contact == ContactModel::Unilateral).then(Vec::new),
             t_exit,
             cg_offsets: traffic
                 .placements
@@ -173,6 +175,42 @@ impl Recorder {
     pub fn contact_force(&mut self, axle: usize, t: f64, x: f64, f: f64) {
         if f < 0.0 && self.res.contact_loss.is_none() {
             self.res.contact_loss = Some(ContactLoss { axle, t, x });
+        }
+    }
+
+    /// Axle `axle` left the road (`took_off`) or landed at time `t`, deck coordinate `x`.
+    pub fn contact_event(&mut self, axle: usize, t: f64, x: f64, took_off: bool) {
+        let Some(v) = self.res.airborne.as_mut() else {
+            return;
+        };
+        if took_off {
+            if self.res.contact_loss.is_none() {
+                self.res.contact_loss = Some(ContactLoss { axle, t, x });
+            }
+            v.push(AirborneInterval {
+                axle,
+                t_off: t,
+                x_off: x,
+                t_land: None,
+                x_land: None,
+                landing_peak: 0.0,
+            });
+        } else if let Some(i) = v.iter_mut().rev().find(|i| i.axle == axle) {
+            (i.t_land, i.x_land) = (Some(t), Some(x));
+        }
+    }
+
+    /// Fold the instant's tyre forces into the peak after each axle's last landing.
+    pub fn landing_forces(&mut self, forces: &[f64]) {
+        let Some(v) = self.res.airborne.as_mut() else {
+            return;
+        };
+        for (a, &f) in forces.iter().enumerate() {
+            if let Some(i) = v.iter_mut().rev().find(|i| i.axle == a) {
+                if i.t_land.is_some() {
+                    i.landing_peak = i.landing_peak.max(f);
+                }
+            }
         }
     }
 

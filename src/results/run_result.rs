@@ -11,6 +11,29 @@ pub struct ContactLoss {
     pub x: f64,
 }
 
+/// One flight of a tyre with unilateral contact (`run.contact = "unilateral"`): take-off and
+/// landing located inside their steps (`fe/stepper.rs`), and the largest tyre force from the
+/// landing to the next take-off (or the end of the run).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirborneInterval {
+    pub axle: usize,
+    /// take-off time, s, and deck coordinate, m
+    pub t_off: f64,
+    pub x_off: f64,
+    /// landing time, s, and deck coordinate, m (`None`: still airborne at the end)
+    pub t_land: Option<f64>,
+    pub x_land: Option<f64>,
+    /// peak tyre force after the landing, N (compressive positive; 0 before it lands)
+    pub landing_peak: f64,
+}
+
+impl AirborneInterval {
+    /// Time in the air, s (up to `t_end` when it never lands).
+    pub fn duration(&self, t_end: f64) -> f64 {
+        self.t_land.unwrap_or(t_end) - self.t_off
+    }
+}
+
 /// The largest and the smallest value a quantity took over time, with their times.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Extremes {
@@ -102,6 +125,8 @@ pub struct RunResult {
     pub snapshot_deflection: Vec<Vec<f64>>,
     pub snapshot_moment: Vec<Vec<f64>>,
     pub contact_loss: Option<ContactLoss>,
+    /// the tyres' flights with unilateral contact (`None`: bonded contact)
+    pub airborne: Option<Vec<AirborneInterval>>,
     pub t_exit: f64,
     /// per vehicle, x_front − x_cg: the c.g.'s offset behind its front axle along +x
     /// (negative when the vehicle travels right to left), m
@@ -123,6 +148,14 @@ impl RunResult {
     /// The first vehicle's c.g. offset behind its front axle along +x (`cg_offsets`), m.
     pub fn cg_offset(&self) -> f64 {
         self.cg_offsets.first().copied().unwrap_or(0.0)
+    }
+
+    /// Total time tyres spent in the air, s, summed over axles (`None`: bonded contact).
+    pub fn airborne_time(&self) -> Option<f64> {
+        let t_end = self.times.last().copied().unwrap_or(0.0);
+        self.airborne
+            .as_ref()
+            .map(|v| v.iter().map(|i| i.duration(t_end)).sum())
     }
 
     /// "the vehicle's <name>" for the first non-finite entry of the vehicle state `z`.

@@ -200,6 +200,7 @@ mod tests {
             speed_kmh: v,
             maxima: m,
             contact_loss: None,
+            airborne_s: None,
             refined: false,
             a_w_driver: None,
             a_w_passenger: None,

@@ -75,6 +75,8 @@ pub struct SweepPoint {
     /// the first instant a tyre would pull on the road at this speed (the run keeps it in
     /// contact, as the seed does, so the result is suspect from there on)
     pub contact_loss: Option<crate::results::run_result::ContactLoss>,
+    /// total time tyres spent in the air, s (`None`: bonded contact)
+    pub airborne_s: Option<f64>,
     /// a run of the Brent refinement, not of the grid
     pub refined: bool,
     /// ISO 2631-1 weighted r.m.s. at the seats while the vehicle is on the bridge, m/s²
@@ -175,6 +177,7 @@ fn evaluate_on(
         speed_kmh: kmh,
         maxima: maxima(&r),
         contact_loss: r.contact_loss,
+        airborne_s: r.airborne_time(),
         refined: false,
         a_w_driver: crate::results::ride::a_w(&rated, "driver"),
         a_w_passenger: crate::results::ride::a_w(&rated, "passenger"),
