@@ -204,3 +204,25 @@ fn on_a_smooth_road_unilateral_is_bonded_bit_for_bit() {
     assert_eq!(b.probe_deflection, u.probe_deflection);
     assert_eq!(b.probe_moment, u.probe_moment);
 }
+
+#[test]
+fn the_modal_method_refuses_unilateral_contact_and_says_why() {
+    let (mesh, _) = stiff_deck();
+    let basis = vbi::ModalBasis::for_mesh(&mesh, 5).unwrap();
+    let v = Vehicle::SprungMass(SprungMass {
+        mass: M,
+        stiffness: K,
+        damping: 0.0,
+    })
+    .build(G);
+    let p = RunParams {
+        speed: 10.0,
+        probes: vec![10.0],
+        contact: ContactModel::Unilateral,
+        ..Default::default()
+    };
+    let e = vbi::simulate_modal(&mesh, &basis, &v, &Road::Smooth, &p, Default::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("run.contact") && e.contains("modal") && e.contains("FE"), "{e}");
+}
