@@ -87,7 +87,12 @@ impl Args {
             daf.0,
             daf.1
         );
-        if let Some(c) = res.contact_loss {
+        if let (Some(f), Some(t)) = (&res.airborne, res.airborne_time()) {
+            say!(
+                "unilateral contact: {} flights, {t:.4} s in the air in all (airborne in summary.json)",
+                f.len()
+            );
+        } else if let Some(c) = res.contact_loss {
             note!("warning: tyre {} would leave the road (tensile contact force) first at t = {:.4} s, x = {:.3} m", c.axle + 1, c.t, c.x);
         }
         say!("wrote {}", self.out.display());

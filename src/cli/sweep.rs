@@ -154,6 +154,10 @@ fn warn_range_ends(d: &Critical, m: &Critical) {
 
 /// The speeds at which a tyre would leave the road, as ranges of neighbouring grid speeds.
 fn warn_lift_off(res: &vbi::SweepResult) {
+    if res.points.iter().any(|p| p.airborne_s.is_some()) {
+        // unilateral contact: the tyres did leave the road (airborne_s in sweep.csv)
+        return;
+    }
     let lift = vbi::lift_off::lift_off(&res.points);
     if lift.count > 0 {
         let list: Vec<String> = lift
