@@ -224,5 +224,22 @@ fn the_modal_method_refuses_unilateral_contact_and_says_why() {
     let e = vbi::simulate_modal(&mesh, &basis, &v, &Road::Smooth, &p, Default::default())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("run.contact") && e.contains("modal") && e.contains("FE"), "{e}");
+    assert!(
+        e.contains("run.contact") && e.contains("modal") && e.contains("FE"),
+        "{e}"
+    );
+}
+
+#[test]
+fn run_contact_is_read_from_the_case_and_a_bad_value_is_located() {
+    let with = |v: &str| vbi::SEED_CASE.replace("[run]\n", &format!("[run]\ncontact = {v}\n"));
+    let c = vbi::Case::parse(&with("\"unilateral\""), vbi::CaseSource::Embedded).unwrap();
+    assert_eq!(c.run.unwrap().contact, Some(ContactModel::Unilateral));
+    let e = vbi::Case::parse(&with("\"glued\""), vbi::CaseSource::Embedded)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("run.contact") && e.contains("bonded") && e.contains("unilateral"),
+        "{e}"
+    );
 }

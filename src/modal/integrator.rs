@@ -158,15 +158,8 @@ pub fn simulate_modal_traffic(
     dopri: DopriParams,
 ) -> Result<RunResult> {
     params.validate()?;
-    if params.contact == crate::model::run_params::ContactModel::Unilateral {
-        // a take-off or landing is a kink in the force that the adaptive Dormand–Prince step
-        // would have to locate as an event; only the FE stepper does that (`fe/flight.rs`)
-        return Err(crate::error::VbiError::input(
-            "",
-            "run.contact",
-            "= \"unilateral\" is not supported by the modal method (its adaptive Dormand–Prince integrator does not locate take-offs and landings): use the FE method, or run.contact = \"bonded\"",
-        ));
-    }
+    // take-offs and landings are kinks the adaptive step would have to locate as events
+    params.bonded_only("the modal method (its adaptive Dormand–Prince integrator does not locate take-offs and landings)")?;
     let vehicle = &traffic.system;
     let n = basis.modes;
     let nv = vehicle.dofs();

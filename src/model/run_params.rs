@@ -112,6 +112,19 @@ impl Default for RunParams {
 }
 
 impl RunParams {
+    /// Refuse unilateral contact in a solver (`what`, with the reason) that supports only
+    /// bonded tyres.
+    pub fn bonded_only(&self, what: &str) -> Result<()> {
+        if self.contact == ContactModel::Unilateral {
+            return Err(VbiError::input(
+                "",
+                "run.contact",
+                format!("= \"unilateral\" is not supported by {what}: use the FE method, or run.contact = \"bonded\""),
+            ));
+        }
+        Ok(())
+    }
+
     pub fn validate(&self) -> Result<()> {
         let bad = |k: &str, m: String| Err(VbiError::input("", k, m));
         if !(self.speed.is_finite() && self.speed > 0.0) {
