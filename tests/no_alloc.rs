@@ -47,3 +47,23 @@ fn step_count_does_not_change_the_allocation_count() {
         "allocations depend on the number of steps ({n_fast} vs {n_slow})"
     );
 }
+
+#[test]
+fn unilateral_contact_steps_allocate_nothing() {
+    // the flight bookkeeping (save, check, accept) runs every step; a smooth road has no
+    // flights, whose records are the only thing that may grow
+    let count = |kmh: f64| {
+        let sc = samples::seed_scenario(Some(kmh)).unwrap();
+        let sys = sc.bridge.assemble().unwrap();
+        let veh = sc.vehicle().build(9.81);
+        let mut p = sc.params.clone();
+        p.contact = vbi::ContactModel::Unilateral;
+        let before = allocations();
+        let r = vbi::simulate(&sc.bridge.mesh, &sys, &veh, &sc.road, &p).unwrap();
+        (allocations() - before, r.times.len())
+    };
+    let (a_fast, n_fast) = count(100.0);
+    let (a_slow, n_slow) = count(50.0);
+    assert!(n_slow > 2 * n_fast - 10);
+    assert_eq!(a_fast, a_slow, "{n_fast} vs {n_slow} steps");
+}

@@ -69,6 +69,11 @@ fn a_sprung_mass_off_a_step_flies_for_the_free_fall_time() {
     let flights = r.airborne.as_ref().unwrap();
     let first = flights[0];
     let t_land = first.t_land.expect("it lands");
+    eprintln!(
+        "flight {} s, free fall {exact} s; landing peak {} N",
+        t_land - first.t_off,
+        first.landing_peak
+    );
     assert!(
         ((t_land - first.t_off) - exact).abs() < 0.01 * exact,
         "flight {} s, free fall {exact} s",
@@ -127,7 +132,8 @@ fn energy_is_conserved_through_flights_and_landings() {
     let worst = (k0..r.times.len())
         .map(|k| vehicle_energy(&r, k).abs())
         .fold(0.0, f64::max);
-    assert!(worst < 1e-3 * scale, "energy drift {worst} J of {scale} J");
+    eprintln!("energy drift {worst} J of m g s = {scale} J");
+    assert!(worst < 5e-5 * scale, "energy drift {worst} J of {scale} J");
 }
 
 /// A smooth drop of depth s over ℓ = 0.5 m, r = −s/2 (1 − cos π ξ/ℓ), sampled every 5 mm:
