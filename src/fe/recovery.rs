@@ -28,10 +28,8 @@ struct ElementData {
     element: Element,
     /// 1/h, for the end forces without their divisions (`Element::end_forces_inv`)
     inv_h: f64,
-    /// the consistent scales of ρ and c + αρ: Mₑ and Cₑ (viscous c plus α M) share the
-    /// element's consistent pattern P, so Mₑü + Cₑu̇ = P(sₘ ü + s_c u̇)
-    mass: f64,
-    damping: f64,
+    /// the element's scales of Mₑü + Cₑu̇ (viscous c plus α M), `Element::inertia_scales`
+    scales: [f64; 4],
 }
 
 /// Per-element data for the recovery, built once per bridge.
@@ -53,8 +51,7 @@ impl Recovery {
                     dofs: sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
                     element,
                     inv_h: 1.0 / element.length(),
-                    mass: element.consistent_scale(s.mass),
-                    damping: element.consistent_scale(s.damping + sys.rayleigh_alpha * s.mass),
+                    scales: element.inertia_scales(s.damping, sys.rayleigh_alpha),
                 }
             })
             .collect();
@@ -87,8 +84,7 @@ impl Recovery {
                 for k in 0..4 {
                     u[k] += self.beta * v[k];
                 }
-                let g = [0, 1, 2, 3].map(|k| el.mass * a[k] + el.damping * v[k]);
-                inertia = el.element.consistent_pattern(&g);
+                inertia = el.element.inertia_forces(&el.scales, &a, &v);
             }
             let k = el.element.end_forces_inv(&u, el.inv_h);
             *f = [0, 1, 2, 3].map(|i| k[i] + inertia[i]);
@@ -121,27 +117,38 @@ mod tests {
     /// A point load P at a on a simply supported span: M(x) = −P b x / L for x ≤ a (sagging
     /// negative, M = −EI w''), V = −P b / L left of the load (Timoshenko & Young 1968, §5).
     #[test]
-    fn the_consistent_pattern_is_the_element_mass_matrix() {
-        let (h, mu) = (0.7, 3.0);
-        let el = Element::new(
-            crate::model::mesh::Section {
-                ei: 1.0,
-                mass: mu,
-                damping: 0.0,
-                beam: Default::default(),
+    fn the_inertia_forces_are_the_element_mass_and_damping_products() {
+        use crate::model::mesh::Beam;
+        let (h, mu, c, alpha) = (0.7, 3.0, 0.4, 0.05);
+        for beam in [
+            Beam::EulerBernoulli,
+            Beam::Timoshenko {
+                kga: 2.0,
+                i_over_a: 0.03,
             },
-            h,
-        );
-        let m = el.mass();
-        let g = [0.3, -1.2, 0.8, 2.1];
-        let p = el.consistent_pattern(&g.map(|v| v * el.consistent_scale(mu)));
-        for i in 0..4 {
-            let mg: f64 = (0..4).map(|j| m[i][j] * g[j]).sum();
-            assert!(
-                (p[i] - mg).abs() < 1e-12 * mg.abs().max(1.0),
-                "{i}: {} vs {mg}",
-                p[i]
+        ] {
+            let el = Element::new(
+                crate::model::mesh::Section {
+                    ei: 1.0,
+                    mass: mu,
+                    damping: c,
+                    beam,
+                },
+                h,
             );
+            let (m, cm) = (el.mass(), el.damping());
+            let (a, v) = ([0.3, -1.2, 0.8, 2.1], [-0.5, 0.2, 1.1, -0.7]);
+            let p = el.inertia_forces(&el.inertia_scales(c, alpha), &a, &v);
+            for i in 0..4 {
+                let want: f64 = (0..4)
+                    .map(|j| m[i][j] * a[j] + (cm[i][j] + alpha * m[i][j]) * v[j])
+                    .sum();
+                assert!(
+                    (p[i] - want).abs() < 1e-12 * want.abs().max(1.0),
+                    "{beam:?} {i}: {} vs {want}",
+                    p[i]
+                );
+            }
         }
     }
 

@@ -12,7 +12,7 @@
 //! the result is the residual as if computed in twice the working precision.
 
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::element::Element;
+use crate::fe::element::{Element, EnergyRows};
 use crate::model::mesh::Mesh;
 
 /// An element's stiffness matrix and its four equation numbers.
@@ -24,8 +24,8 @@ pub struct ShiftedOperator<'a> {
     sys: &'a BridgeSystem,
     elements: Vec<ElementStiffness>,
     springs: Vec<(usize, f64)>,
-    /// per element: N'' at both ends (1/m²) and EI h
-    curvature: Vec<([f64; 4], [f64; 4], f64)>,
+    /// per element: the rows of its strain energy (end curvatures, shear strain)
+    energy: Vec<EnergyRows>,
     sigma_m: Vec<f64>,
     lo: Vec<f64>,
 }
@@ -63,13 +63,13 @@ impl<'a> ShiftedOperator<'a> {
                 }
             }
         }
-        let curvature = (0..mesh.element_count())
-            .map(|e| Element::of(mesh, e).end_curvature_rows())
+        let energy = (0..mesh.element_count())
+            .map(|e| Element::of(mesh, e).energy_rows())
             .collect();
         ShiftedOperator {
             sys,
             elements,
-            curvature,
+            energy,
             springs,
             sigma_m: sys.m.iter().map(|m| sigma * m).collect(),
             lo: vec![0.0; sys.size()],
@@ -86,23 +86,31 @@ impl<'a> ShiftedOperator<'a> {
         self.accumulate(x, None, out);
     }
 
-    /// `xᵀ K x` as ∫ EI (w'')² dx plus the support springs, each element's end curvatures
-    /// κ = N''·u summed exactly (the four terms cancel to a part in (L/h)² for a smooth x).
+    /// `xᵀ K x` as ∫ EI κ² dx (+ ∫ κGA γ² dx for a shear-deformable element) plus the support
+    /// springs, each element's end curvatures κ = N''·u (and shear strain γ) summed exactly
+    /// (the four terms cancel to a part in (L/h)² for a smooth x).
     /// Not `x · (K x)`: that is first-order sensitive to the rounding of Kₑ's entries 12EI/h³ …
     /// (1.7e-8 relative at 20,000 elements), the curvatures only to that of N'' (ε L/h).
     pub fn stiffness_form(&self, x: &[f64]) -> f64 {
         let mut sum = 0.0;
         for (e, (_, map)) in self.elements.iter().enumerate() {
-            let (b0, b1, ei_h) = self.curvature[e];
+            let rows = &self.energy[e];
+            let [b0, b1] = rows.curvature;
             let (mut k0, mut l0, mut k1, mut l1) = (0.0, 0.0, 0.0, 0.0);
+            let (mut g, mut lg) = (0.0, 0.0);
             for (k, d) in map.iter().enumerate() {
                 if let Some(j) = *d {
                     exact_add(&mut k0, &mut l0, b0[k], x[j]);
                     exact_add(&mut k1, &mut l1, b1[k], x[j]);
+                    exact_add(&mut g, &mut lg, rows.shear[k], x[j]);
                 }
             }
             let (k0, k1) = (k0 + l0, k1 + l1);
-            sum += ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0;
+            sum += rows.ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0;
+            if rows.kga_h != 0.0 {
+                let g = g + lg;
+                sum += rows.kga_h * g * g;
+            }
         }
         for &(d, s) in &self.springs {
             sum += s * x[d] * x[d];

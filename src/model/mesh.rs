@@ -3,13 +3,30 @@
 use crate::model::support::Support;
 
 /// The beam theory of an element and the section data only it needs. Euler–Bernoulli needs
-/// none beyond `Section`; a shear-deformable theory adds its variant here (κ, G, A) and one
-/// element file in `fe/element/`.
+/// none beyond `Section`; Timoshenko adds the shear rigidity and the rotary inertia.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Beam {
     /// plane sections stay normal to the axis: no shear deformation
     #[default]
     EulerBernoulli,
+    /// shear deformation and rotary inertia (`fe/element/timoshenko.rs`)
+    Timoshenko {
+        /// shear rigidity κ G A, N
+        kga: f64,
+        /// I/A, m²: the rotary inertia per length is ρI = `mass` · I/A
+        i_over_a: f64,
+    },
+}
+
+impl Beam {
+    /// The Timoshenko beam of a section with second moment `i` (m⁴), shear modulus `g` (Pa),
+    /// area `area` (m²) and shear coefficient κ.
+    pub fn timoshenko(i: f64, g: f64, area: f64, kappa: f64) -> Beam {
+        Beam::Timoshenko {
+            kga: kappa * g * area,
+            i_over_a: i / area,
+        }
+    }
 }
 
 /// Section properties of one element (constant over it).

@@ -3,7 +3,7 @@
 //! Local DOFs: [w₀, θ₀, w₁, θ₁] (deflection upward, rotation = dw/dx). The bending moment is
 //! M = −EI w″ and the shear V = dM/dx = −EI w‴.
 
-use super::Shape;
+use super::{EnergyRows, Shape};
 use crate::model::hermite;
 use crate::model::mesh::Section;
 
@@ -120,13 +120,43 @@ impl EulerBernoulli {
         self.section.ei * self.h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0
     }
 
-    /// N″ at both ends and EI h: the bending form is EI h (κ₀² + κ₀κ₁ + κ₁²)/3, κ = N″·u.
-    pub fn end_curvature_rows(&self) -> ([f64; 4], [f64; 4], f64) {
-        (
-            self.shape(0.0).ddn,
-            self.shape(1.0).ddn,
-            self.section.ei * self.h,
-        )
+    /// N″ at both ends and EI h: the bending form is EI h (κ₀² + κ₀κ₁ + κ₁²)/3, κ = N″·u;
+    /// no shear energy.
+    pub fn energy_rows(&self) -> EnergyRows {
+        EnergyRows {
+            curvature: [self.shape(0.0).ddn, self.shape(1.0).ddn],
+            ei_h: self.section.ei * self.h,
+            shear: [0.0; 4],
+            kga_h: 0.0,
+        }
+    }
+
+    /// Consistent mass ρ ∫ NᵀN dx.
+    pub fn mass(&self) -> [[f64; 4]; 4] {
+        self.consistent(self.section.mass)
+    }
+
+    /// Consistent viscous damping c ∫ NᵀN dx.
+    pub fn damping(&self) -> [[f64; 4]; 4] {
+        self.consistent(self.section.damping)
+    }
+
+    /// Mₑ and Cₑ + αMₑ share the pattern P: the scales ρh/420 and (c + αρ)h/420.
+    pub fn inertia_scales(&self, viscous: f64, alpha: f64) -> [f64; 4] {
+        let m = self.section.mass;
+        [
+            self.consistent_scale(m),
+            self.consistent_scale(viscous + alpha * m),
+            0.0,
+            0.0,
+        ]
+    }
+
+    /// Mₑa + Cₑv = P(s₀a + s₁v) in one product.
+    #[inline]
+    pub fn inertia_forces(&self, sc: &[f64; 4], a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
+        let g = [0, 1, 2, 3].map(|k| sc[0] * a[k] + sc[1] * v[k]);
+        self.consistent_pattern(&g)
     }
 
     /// Consistent matrix ∫ μ NᵀN dx for a per-length coefficient μ: mass (μ = ρ) or viscous

@@ -7,8 +7,10 @@
 //! `each!`. Local DOFs are [w₀, θ₀, w₁, θ₁] for every kind.
 
 mod euler_bernoulli;
+mod timoshenko;
 
 pub use euler_bernoulli::EulerBernoulli;
+pub use timoshenko::Timoshenko;
 
 use crate::model::mesh::{Beam, Location, Mesh, Section};
 
@@ -27,6 +29,21 @@ pub struct Shape {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Element {
     EulerBernoulli(EulerBernoulli),
+    Timoshenko(Timoshenko),
+}
+
+/// The rows of the strain energy uᵀKₑu = EI h (κ₀² + κ₀κ₁ + κ₁²)/3 + κGA h γ², with the end
+/// curvatures κ = `curvature`·u and the (constant) shear strain γ = `shear`·u.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergyRows {
+    /// curvature rows at s = 0 and s = 1, 1/m² and 1/m
+    pub curvature: [[f64; 4]; 2],
+    /// EI h, N m³
+    pub ei_h: f64,
+    /// shear-strain row
+    pub shear: [f64; 4],
+    /// κGA h, N m (0: no shear energy)
+    pub kga_h: f64,
 }
 
 /// Run `$body` with `$el` bound to the kind's element.
@@ -34,6 +51,7 @@ macro_rules! each {
     ($self:expr, $el:ident => $body:expr) => {
         match $self {
             Element::EulerBernoulli($el) => $body,
+            Element::Timoshenko($el) => $body,
         }
     };
 }
@@ -44,6 +62,9 @@ impl Element {
     pub fn new(section: Section, h: f64) -> Element {
         match section.beam {
             Beam::EulerBernoulli => Element::EulerBernoulli(EulerBernoulli { section, h }),
+            Beam::Timoshenko { kga, i_over_a } => {
+                Element::Timoshenko(Timoshenko::new(section, h, kga, i_over_a))
+            }
         }
     }
 
@@ -95,25 +116,24 @@ impl Element {
 
     /// Consistent mass Mₑ.
     pub fn mass(&self) -> [[f64; 4]; 4] {
-        each!(self, el => el.consistent(el.section.mass))
+        each!(self, el => el.mass())
     }
 
-    /// Consistent viscous damping Cₑ (the section's c per length).
+    /// Consistent viscous damping Cₑ (the section's c per length, on the deflection).
     pub fn damping(&self) -> [[f64; 4]; 4] {
-        each!(self, el => el.consistent(el.section.damping))
+        each!(self, el => el.damping())
     }
 
-    /// The consistent matrix of a per-length coefficient μ is `consistent_scale(μ)` times a
-    /// pattern P; this is P·g (Mₑü + Cₑu̇ in one product when g carries both scales).
-    #[inline]
-    pub fn consistent_pattern(&self, g: &[f64; 4]) -> [f64; 4] {
-        each!(self, el => el.consistent_pattern(g))
+    /// The scales `inertia_forces` needs for Mₑa + (Cₑ + αMₑ)v, built once per element:
+    /// `viscous` is the section's c plus any extra viscous part, `alpha` Rayleigh's α.
+    pub fn inertia_scales(&self, viscous: f64, alpha: f64) -> [f64; 4] {
+        each!(self, el => el.inertia_scales(viscous, alpha))
     }
 
-    /// The scale of `consistent_pattern` for a per-length coefficient μ.
+    /// Mₑa + (Cₑ + αMₑ)v from the scales of `inertia_scales` (allocates nothing).
     #[inline]
-    pub fn consistent_scale(&self, mu: f64) -> f64 {
-        each!(self, el => el.consistent_scale(mu))
+    pub fn inertia_forces(&self, scales: &[f64; 4], a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
+        each!(self, el => el.inertia_forces(scales, a, v))
     }
 
     /// Kₑu in deformation form (rigid motions force-free to the last bit).
@@ -133,9 +153,9 @@ impl Element {
         each!(self, el => el.bending_form(u))
     }
 
-    /// N″ at both ends and EI h (the bending form from end curvatures, for exact sums).
-    pub fn end_curvature_rows(&self) -> ([f64; 4], [f64; 4], f64) {
-        each!(self, el => el.end_curvature_rows())
+    /// The rows of the strain energy (for sums done exactly by the caller).
+    pub fn energy_rows(&self) -> EnergyRows {
+        each!(self, el => el.energy_rows())
     }
 
     /// Consistent nodal loads ∫ q N dx of a uniform load q, N/m.
@@ -151,3 +171,5 @@ impl Element {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod timoshenko_tests;

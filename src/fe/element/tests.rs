@@ -19,8 +19,10 @@ fn shape(s: f64, h: f64) -> Shape {
     el(1.0, 1.0, h).shape(s)
 }
 fn third_derivative(h: f64) -> [f64; 4] {
-    let Element::EulerBernoulli(e) = el(1.0, 1.0, h);
-    e.third_derivative()
+    match el(1.0, 1.0, h) {
+        Element::EulerBernoulli(e) => e.third_derivative(),
+        Element::Timoshenko(_) => unreachable!("an Euler–Bernoulli section"),
+    }
 }
 fn stiffness(ei: f64, h: f64) -> [[f64; 4]; 4] {
     el(ei, 1.0, h).stiffness()
