@@ -102,6 +102,19 @@ pub fn frequencies_hz(mesh: &Mesh, count: usize) -> Option<Vec<f64>> {
         return None;
     }
     let span = xs[1] - xs[0];
+    if let crate::model::mesh::Beam::Timoshenko { kga, i_over_a } = sec.beam {
+        // a simply supported span has the sine modes and a closed form; nothing else here does
+        let pinned = mesh.supports.len() == 2
+            && SingleSpan::from_ends(first.1, last.1) == Some(SingleSpan::PinnedPinned);
+        let b = crate::reference::timoshenko::SimplySupported {
+            length: span,
+            ei: sec.ei,
+            kga,
+            mass: sec.mass,
+            rotary: sec.mass * i_over_a,
+        };
+        return pinned.then(|| (1..=count).map(|n| b.frequency_hz(n)).collect());
+    }
     let scale =
         |lambda: f64| lambda * lambda / (span * span) * (sec.ei / sec.mass).sqrt() / (2.0 * PI);
     if mesh.supports.len() == 2 {

@@ -3,3 +3,4 @@
 pub mod analytic;
 pub mod beta_l;
 pub mod closed_form;
+pub mod timoshenko;
