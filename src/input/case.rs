@@ -104,6 +104,27 @@ pub struct BridgeSpec {
     pub mesh: Option<String>,
     /// optional Rayleigh damping added to c: coefficients, or a ratio fitted to two modes
     pub rayleigh: Option<RayleighSpec>,
+    /// "euler-bernoulli" (default) or "timoshenko" (`beam_spec.rs`)
+    pub beam: Option<String>,
+    /// shear modulus, Pa (Timoshenko)
+    #[serde(rename = "G")]
+    pub g: Option<f64>,
+    /// section area, m² (Timoshenko: ρI = mass_per_length · I / area)
+    pub area: Option<f64>,
+    /// shear coefficient κ ∈ (0, 1.5] (Timoshenko)
+    pub shear_coefficient: Option<f64>,
+}
+
+impl BridgeSpec {
+    /// The beam-theory keys as written.
+    pub fn beam_keys(&self) -> crate::input::beam_spec::BeamKeys<'_> {
+        crate::input::beam_spec::BeamKeys {
+            beam: self.beam.as_deref(),
+            g: self.g,
+            area: self.area,
+            shear_coefficient: self.shear_coefficient,
+        }
+    }
 }
 
 /// `[road]`: `profile = "smooth" | "iso8608" | "file"`.

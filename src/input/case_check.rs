@@ -42,6 +42,10 @@ fn mesh_excludes_keys(b: &BridgeSpec, err: At) -> Result<()> {
         ("bridge.mass_per_length", b.mass_per_length.is_some()),
         ("bridge.damping_per_length", b.damping_per_length.is_some()),
         ("bridge.elements_per_span", b.elements_per_span.is_some()),
+        ("bridge.beam", b.beam.is_some()),
+        ("bridge.G", b.g.is_some()),
+        ("bridge.area", b.area.is_some()),
+        ("bridge.shear_coefficient", b.shear_coefficient.is_some()),
     ] {
         if given {
             return Err(err(
@@ -84,6 +88,7 @@ fn uniform_bridge(b: &BridgeSpec, err: At) -> Result<()> {
     if let Some(msg) = mass_out_of_range(m) {
         return Err(err("bridge.mass_per_length", msg));
     }
+    b.beam_keys().beam(i, "bridge", err)?;
     if let Some(c) = b.damping_per_length {
         if !(c.is_finite() && c >= 0.0) {
             return Err(err(

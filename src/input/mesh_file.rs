@@ -34,6 +34,12 @@ struct SectionSpec {
     mass_per_length: f64,
     #[serde(default)]
     damping_per_length: f64,
+    /// "euler-bernoulli" (default) or "timoshenko", with `G`, `area`, `shear_coefficient`
+    beam: Option<String>,
+    #[serde(rename = "G")]
+    g: Option<f64>,
+    area: Option<f64>,
+    shear_coefficient: Option<f64>,
 }
 
 /// Elements whose midpoints lie in [from, to] (m) get `section`.
@@ -159,13 +165,20 @@ fn named_sections(
                 ),
             ));
         }
+        let beam = crate::input::beam_spec::BeamKeys {
+            beam: s.beam.as_deref(),
+            g: s.g,
+            area: s.area,
+            shear_coefficient: s.shear_coefficient,
+        }
+        .beam(s.i, &key, err)?;
         sections.insert(
             name.clone(),
             Section {
                 ei: s.e * s.i,
                 mass: s.mass_per_length,
                 damping: s.damping_per_length,
-                beam: Default::default(),
+                beam,
             },
         );
     }
@@ -312,5 +325,34 @@ condition = { vertical = 5.0, rotational = 0.0 }
             let e = parse(&t, "m.toml").unwrap_err();
             assert_eq!(e.exit_code(), 2, "{e}");
         }
+    }
+
+    /// A section may be Timoshenko; its keys are checked and located like the others.
+    #[test]
+    fn a_section_may_be_timoshenko() {
+        let t = TEXT.replace(
+            "damping_per_length = 0.5",
+            "damping_per_length = 0.5\nbeam = \"timoshenko\"\nG = 0.4\narea = 0.5\nshear_coefficient = 0.75",
+        );
+        let m = parse(&t, "m.toml").unwrap();
+        assert_eq!(m.sections[0].beam, crate::model::mesh::Beam::EulerBernoulli);
+        assert_eq!(
+            m.sections[1].beam,
+            crate::model::mesh::Beam::Timoshenko {
+                kga: 0.75 * 0.4 * 0.5,
+                i_over_a: 2.0
+            }
+        );
+        let e = parse(&t.replace("area = 0.5\n", ""), "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`sections.b.area`") && e.contains("m^2"), "{e}");
+        let e = parse(&t.replace("= 0.75", "= 1.51"), "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("m.toml:15: `sections.b.shear_coefficient`"),
+            "{e}"
+        );
     }
 }

@@ -56,11 +56,15 @@ impl BridgeModel {
             Some(path) => mesh_file::load(&case.source.resolve(path))?,
             None => {
                 // validate() has checked that every key below is present and physical
+                let i = b.i.unwrap_or_default();
+                let beam = b
+                    .beam_keys()
+                    .beam(i, "bridge", &|key, msg| case.error(key, msg))?;
                 let section = Section {
-                    ei: b.e.unwrap_or_default() * b.i.unwrap_or_default(),
+                    ei: b.e.unwrap_or_default() * i,
                     mass: b.mass_per_length.unwrap_or_default(),
                     damping: b.damping_per_length.unwrap_or(0.0),
-                    beam: Default::default(),
+                    beam,
                 };
                 let supports: Vec<_> = b.supports.iter().flatten().map(|s| s.0).collect();
                 let spans = b.spans.clone().unwrap_or_default();

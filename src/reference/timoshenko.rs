@@ -49,6 +49,7 @@ impl SimplySupported {
     }
 
     /// ω² of the upper (shear) branch of mode n, (rad/s)² (infinite without rotary inertia).
+    #[cfg(test)]
     pub fn omega2_shear(&self, n: usize) -> f64 {
         let (a, b, c) = self.quadratic(n);
         if a == 0.0 {
@@ -64,6 +65,7 @@ impl SimplySupported {
 
     /// Ψ/W of the lower-branch mode n (ψ = Ψ cos kx for w = sin kx): from the first equation,
     /// Ψ/W = (κGA k² − ρA ω²)/(κGA k), which tends to k as κGA → ∞.
+    #[cfg(test)]
     pub fn rotation_ratio(&self, n: usize) -> f64 {
         let k = self.wavenumber(n);
         (self.kga * k * k - self.mass * self.omega2(n)) / (self.kga * k)
