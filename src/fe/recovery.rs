@@ -154,12 +154,25 @@ mod tests {
 
     #[test]
     fn static_point_load_gives_the_exact_moments_and_zero_at_pinned_ends() {
+        for beam in [
+            Default::default(),
+            crate::model::mesh::Beam::Timoshenko {
+                kga: 1.0e8,
+                i_over_a: 0.1,
+            },
+        ] {
+            static_point_load(beam);
+        }
+    }
+
+    /// The span is statically determinate: M and V do not depend on the beam theory.
+    fn static_point_load(beam: crate::model::mesh::Beam) {
         let (l, p) = (10.0, 1000.0);
         let sec = Section {
             ei: 2.0e8,
             mass: 100.0,
             damping: 0.0,
-            beam: Default::default(),
+            beam,
         };
         let mesh = Mesh::uniform(&[l], &[Support::Pinned, Support::Pinned], sec, 10);
         let sys = BridgeSystem::assemble(&mesh);

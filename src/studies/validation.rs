@@ -7,6 +7,8 @@
 //! `deflection_history` and `moment_history` (first probe), `body_history` (vehicle DOF 1),
 //! `contact_history` (axle 1) — compared by relative L2 over the record — and `y_maxmax`,
 //! `m_maxmax` (relative difference), and `frequency:K` (mode K, FE against the closed form).
+//! A solution or reference ending in `@euler-bernoulli` is the same case with every section an
+//! Euler–Bernoulli beam (a Timoshenko case against its shear-rigid twin).
 
 use crate::error::{Result, VbiError};
 use crate::fe::coupled::RunResult;
@@ -74,7 +76,52 @@ pub const EMBEDDED_SUITE: &[(&str, &str)] = &[
         "07-right-to-left.toml",
         include_str!("../../validation/suite/07-right-to-left.toml"),
     ),
+    (
+        "08-timoshenko-deep-frequencies.toml",
+        include_str!("../../validation/suite/08-timoshenko-deep-frequencies.toml"),
+    ),
+    (
+        "09-timoshenko-slender.toml",
+        include_str!("../../validation/suite/09-timoshenko-slender.toml"),
+    ),
 ];
+
+/// The suffix of a solution computed with every section an Euler–Bernoulli beam.
+pub const EULER_BERNOULLI: &str = "@euler-bernoulli";
+
+/// `mesh` with every section's beam theory Euler–Bernoulli.
+fn euler_bernoulli(mesh: &crate::model::mesh::Mesh) -> crate::model::mesh::Mesh {
+    let mut m = mesh.clone();
+    m.sections
+        .iter_mut()
+        .for_each(|s| s.beam = Default::default());
+    m
+}
+
+/// The FE frequency (Hz) of mode k and, if the mesh has one, its closed form.
+fn fe_frequency(
+    mesh: &crate::model::mesh::Mesh,
+    model: &BridgeModel,
+    k: usize,
+) -> Result<(f64, Option<f64>)> {
+    let model = BridgeModel {
+        mesh: mesh.clone(),
+        rayleigh: model.rayleigh,
+    };
+    let sys = model.assemble()?;
+    let (_, table) = crate::fe::modes::frequency_table(
+        &sys,
+        &model.mesh,
+        &crate::fe::modes::ModeParams {
+            count: k,
+            ..Default::default()
+        },
+    )?;
+    let r = table
+        .get(k - 1)
+        .ok_or_else(|| VbiError::Usage(format!("mode {k} does not exist on this mesh")))?;
+    Ok((r.frequency_hz, r.closed_form_hz))
+}
 
 /// Where `validate` without `--suite` reads its cases.
 pub const DEFAULT_SUITE: &str = "validation/suite";
@@ -231,7 +278,7 @@ impl ValidationSpec {
                 }
             }
             for (key, spec) in [("solution", &c.solution), ("reference", &c.reference)] {
-                let ok = match spec.as_str() {
+                let ok = match spec.strip_suffix(EULER_BERNOULLI).unwrap_or(spec) {
                     "fe" | "static" => true,
                     "closed-form" => frequency.is_some(),
                     s => s
@@ -242,7 +289,7 @@ impl ValidationSpec {
                 if !ok {
                     return Err(err(
                         key,
-                        format!("`{spec}`: expected fe, static, modal:N or closed-form:N (N modes >= 1; a frequency check takes closed-form)"),
+                        format!("`{spec}`: expected fe, static, modal:N or closed-form:N (N modes >= 1; a frequency check takes fe or closed-form), optionally ending in {EULER_BERNOULLI}"),
                     ));
                 }
             }
@@ -423,6 +470,11 @@ fn quasi_static(sc: &Scenario) -> Result<Solved> {
 }
 
 fn solve(sc: &Scenario, spec: &str) -> Result<Solved> {
+    if let Some(spec) = spec.strip_suffix(EULER_BERNOULLI) {
+        let mut eb = sc.clone();
+        eb.bridge.mesh = euler_bernoulli(&sc.bridge.mesh);
+        return solve(&eb, spec);
+    }
     match spec {
         "fe" => Ok(Solved::from_run(&sc.run_with(Method::Fe)?)),
         "static" => quasi_static(sc),
@@ -453,7 +505,7 @@ fn peak(v: &[f64]) -> f64 {
 fn check_budget(sc: &Scenario, spec: &str, allow_large: bool) -> Result<()> {
     use crate::studies::budget;
     let modes = |s: &str| modes_of(s, "solution");
-    let est = match spec {
+    let est = match spec.strip_suffix(EULER_BERNOULLI).unwrap_or(spec) {
         "fe" => budget::crossing(sc, Method::Fe, false)?,
         "static" => budget::quasi_static(sc)?,
         s if s.starts_with("modal:") => {
@@ -525,22 +577,21 @@ pub fn run_case(spec: &ValidationSpec, case: &Case, allow_large: bool) -> Result
                 VbiError::Usage(format!("quantity `{}`: expected frequency:K", c.quantity))
             })?;
             let model = BridgeModel::from_case(case)?;
-            let sys = model.assemble()?;
-            let (_, table) = crate::fe::modes::frequency_table(
-                &sys,
-                &model.mesh,
-                &crate::fe::modes::ModeParams {
-                    count: k,
-                    ..Default::default()
-                },
-            )?;
-            let r = table
-                .get(k - 1)
-                .ok_or_else(|| VbiError::Usage(format!("mode {k} does not exist on this mesh")))?;
-            let cf = r.closed_form_hz.ok_or_else(|| {
-                VbiError::Usage(format!("{}: no closed form for mode {k}", spec.name))
-            })?;
-            rows.push(row(r.frequency_hz, cf, (r.frequency_hz - cf).abs() / cf));
+            let value = |which: &str| -> Result<f64> {
+                let (theory, mesh) = match which.strip_suffix(EULER_BERNOULLI) {
+                    Some(t) => (t, euler_bernoulli(&model.mesh)),
+                    None => (which, model.mesh.clone()),
+                };
+                let (f, cf) = fe_frequency(&mesh, &model, k)?;
+                match theory {
+                    "fe" => Ok(f),
+                    _ => cf.ok_or_else(|| {
+                        VbiError::Usage(format!("{}: no closed form for mode {k}", spec.name))
+                    }),
+                }
+            };
+            let (f, cf) = (value(&c.solution)?, value(&c.reference)?);
+            rows.push(row(f, cf, (f - cf).abs() / cf));
             continue;
         }
         let (a, b) = (
