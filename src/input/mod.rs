@@ -2,6 +2,7 @@
 //! key) here: the model layer below returns plain values and unlocated typed errors.
 
 pub mod beam_spec;
+pub mod build;
 pub mod case;
 pub mod case_check;
 pub mod diagnostics;

@@ -7,5 +7,6 @@ pub mod road;
 pub mod run_params;
 pub mod scenario;
 pub mod support;
+pub mod traffic;
 pub mod vehicle;
 pub mod weighting;
