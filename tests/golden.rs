@@ -86,16 +86,22 @@ fn validate_prints_the_recorded_numbers() {
     assert_eq!(code, 0, "{err}");
     let recorded = golden("validate.txt");
     let (old, new): (Vec<&str>, Vec<&str>) = (recorded.lines().collect(), out.lines().collect());
-    assert_eq!(old.len(), new.len(), "{out}");
-    for (a, b) in old.iter().zip(&new) {
-        // the last line ends with the run time: compare up to it
-        let cut = |s: &'static str, l: &str| l.find(s).map_or(l.len(), |i| i);
-        let (a, b) = (
-            &a[..cut("cases could not run", a)],
-            &b[..cut("cases could not run", b)],
-        );
+    // the recorded rows come first, digit for digit; cases added to the suite since (sorted
+    // after them) add rows before the closing line, which must still report no failure
+    let (old_last, old_rows) = old.split_last().unwrap();
+    let (new_last, new_rows) = new.split_last().unwrap();
+    assert!(new_rows.len() >= old_rows.len(), "{out}");
+    for (a, b) in old_rows.iter().zip(new_rows) {
         assert_eq!(a, b);
     }
+    assert!(
+        old_last.contains(" 0 failed, 0 cases could not run"),
+        "{old_last}"
+    );
+    assert!(
+        new_last.contains(" 0 failed, 0 cases could not run"),
+        "{new_last}"
+    );
 }
 
 #[test]

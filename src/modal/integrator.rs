@@ -13,6 +13,7 @@
 use crate::error::{Result, VbiError};
 use crate::modal::dopri::{Dopri, DopriParams};
 use crate::modal::eigenfunctions::{ModeFamily, ModeShape};
+use crate::modal::shear::ShearModes;
 use crate::model::mesh::Mesh;
 use crate::model::road::Road;
 use crate::model::run_params::{exit_time, RunParams};
@@ -34,6 +35,7 @@ pub struct ModalBasis {
     pub rho: f64,
     pub c: f64,
     kind: BasisKind,
+    pub(crate) shear: Option<ShearModes>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -84,27 +86,28 @@ impl ModalBasis {
             (Pinned, Fixed) => exact(ModeFamily::FixedPinned, true),
             (a, b) => return fail(&format!("ends among pinned–pinned, fixed–fixed, fixed–free and fixed–pinned (got {a}–{b}: rigid-body or elastic supports)")),
         };
-        let s = mesh.sections[0];
+        let (s, shear) = (mesh.sections[0], ShearModes::for_mesh(mesh, modes)?);
         Ok(ModalBasis {
-            modes,
+            modes: shear.as_ref().map_or(modes, |s| s.count()),
             length: mesh.length(),
             x0: mesh.start(),
             ei: s.ei,
             rho: s.mass,
             c: s.damping,
             kind,
+            shear,
         })
     }
 
-    /// ω² of mode i (1-based) = Sᵢ/Nᵢ = EI βᵢ⁴/ρ.
+    /// ω² of mode i (1-based) = Sᵢ/Nᵢ = EI βᵢ⁴/ρ (Timoshenko: `shear.rs`).
     pub fn omega2(&self, i: usize) -> f64 {
         let b = self.beta(i);
-        self.ei * b.powi(4) / self.rho
+        (self.shear.as_ref()).map_or(self.ei * b.powi(4) / self.rho, |s| s.omega2(i))
     }
 
     fn beta(&self, i: usize) -> f64 {
         match &self.kind {
-            BasisKind::Sine => i as f64 * PI / self.length,
+            BasisKind::Sine => self.sine_index(i) as f64 * PI / self.length,
             BasisKind::Exact { shapes, .. } => shapes[i - 1].beta(),
         }
     }
@@ -172,7 +175,7 @@ pub fn simulate_modal_traffic(
     let nodes = mesh.envelope_points(params.envelope_spacing);
     let table = |x: &f64| {
         (1..=n)
-            .map(|i| basis.shape(i, *x))
+            .map(|i| basis.recovery_shape(i, *x))
             .collect::<Vec<[f64; 4]>>()
     };
     let grid: Vec<Vec<[f64; 4]>> = nodes.iter().map(table).collect();
@@ -382,8 +385,8 @@ fn right_hand_side<'a>(
         let (z, rest) = rest.split_at(nv);
         let (qd, zd) = rest.split_at(n);
         for i in 0..n {
-            // N q̈ + c q̇ + S q: per unit ρ after the division below
-            fq[i] = -basis.c * qd[i] - basis.rho * omega2[i] * q[i];
+            // N q̈ + c q̇ + S q: per unit N after the division below
+            fq[i] = -basis.c * qd[i] - basis.generalized_mass(i + 1) * omega2[i] * q[i];
         }
         for i in 0..nv {
             fv[i] = -(0..nv)
@@ -443,7 +446,7 @@ fn right_hand_side<'a>(
             rigid_accelerations(basis, traffic, params, t, &phi, &fq, &mut mq, qdd);
         } else {
             for i in 0..n {
-                dx[n + nv + i] = fq[i] / basis.rho;
+                dx[n + nv + i] = fq[i] / basis.generalized_mass(i + 1);
             }
         }
         for i in 0..nv {
@@ -452,7 +455,7 @@ fn right_hand_side<'a>(
     })
 }
 
-/// q̈ from (ρ I + Σ m φ φᵀ) q̈ = f with the rigid masses on the deck at t (NaN when singular).
+/// q̈ from (diag Nᵢ + Σ m φ φᵀ) q̈ = f with the rigid masses on the deck at t (NaN when singular).
 #[allow(clippy::too_many_arguments)]
 fn rigid_accelerations(
     basis: &ModalBasis,
@@ -468,7 +471,7 @@ fn rigid_accelerations(
     let vehicle = &traffic.system;
     mq.fill(0.0);
     for i in 0..n {
-        mq[(i, i)] = basis.rho;
+        mq[(i, i)] = basis.generalized_mass(i + 1);
     }
     for (a, ax) in vehicle.axles.iter().enumerate() {
         if let Contact::Rigid { mass } = ax.contact {

@@ -3,3 +3,4 @@
 pub mod dopri;
 pub mod eigenfunctions;
 pub mod integrator;
+pub mod shear;

@@ -49,7 +49,6 @@ impl SimplySupported {
     }
 
     /// ω² of the upper (shear) branch of mode n, (rad/s)² (infinite without rotary inertia).
-    #[cfg(test)]
     pub fn omega2_shear(&self, n: usize) -> f64 {
         let (a, b, c) = self.quadratic(n);
         if a == 0.0 {
@@ -67,8 +66,13 @@ impl SimplySupported {
     /// Ψ/W = (κGA k² − ρA ω²)/(κGA k), which tends to k as κGA → ∞.
     #[cfg(test)]
     pub fn rotation_ratio(&self, n: usize) -> f64 {
+        self.rotation_at(n, self.omega2(n))
+    }
+
+    /// Ψ/W of wavenumber n at a root ω² of either branch.
+    pub fn rotation_at(&self, n: usize, omega2: f64) -> f64 {
         let k = self.wavenumber(n);
-        (self.kga * k * k - self.mass * self.omega2(n)) / (self.kga * k)
+        (self.kga * k * k - self.mass * omega2) / (self.kga * k)
     }
 }
 

@@ -84,6 +84,10 @@ pub const EMBEDDED_SUITE: &[(&str, &str)] = &[
         "09-timoshenko-slender.toml",
         include_str!("../../validation/suite/09-timoshenko-slender.toml"),
     ),
+    (
+        "10-timoshenko-deep-moving-force.toml",
+        include_str!("../../validation/suite/10-timoshenko-deep-moving-force.toml"),
+    ),
 ];
 
 /// The suffix of a solution computed with every section an Euler–Bernoulli beam.
@@ -356,6 +360,11 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
             ))
         }
     };
+    if mesh.sections.iter().any(|s| s.beam != Default::default()) {
+        return Err(VbiError::Usage(
+            "closed-form reference: Frýba's series is for an Euler–Bernoulli beam".into(),
+        ));
+    }
     let b = crate::modal::integrator::ModalBasis::for_mesh(mesh, 1)?;
     if crate::reference::closed_form::SingleSpan::from_ends(mesh.supports[0].1, mesh.supports[1].1)
         != Some(crate::reference::closed_form::SingleSpan::PinnedPinned)
