@@ -1,0 +1,99 @@
+//! The Timoshenko element end to end: FE frequencies of a deep simply supported span against
+//! the exact Timoshenko frequency equation and their rate of convergence, the Euler–Bernoulli
+//! limit, and the modal method's scope.
+
+use vbi::closed_form;
+use vbi::BridgeSystem;
+use vbi::{modes, ModeParams};
+use vbi::{Beam, Mesh, ModalBasis, Section, Support};
+
+/// The deep beam of the suite (validation/suite/08-*): L = 10 m, 1 m × 2 m concrete rectangle,
+/// E = 30 GPa, G = 12.5 GPa, κ = 5/6, ρ = 2500 kg/m³ (L/h = 5).
+fn deep(n: usize, ends: [Support; 2]) -> Mesh {
+    let (e, i, area, g, kappa) = (30e9, 2.0f64.powi(3) / 12.0, 2.0, 12.5e9, 5.0 / 6.0);
+    let sec = Section {
+        ei: e * i,
+        mass: 2500.0 * area,
+        damping: 0.0,
+        beam: Beam::Timoshenko {
+            kga: kappa * g * area,
+            i_over_a: i / area,
+        },
+    };
+    Mesh::uniform(&[10.0], &ends, sec, n)
+}
+
+fn fe_hz(mesh: &Mesh, count: usize) -> Vec<f64> {
+    let sys = BridgeSystem::assemble(mesh);
+    let params = ModeParams {
+        count,
+        ..Default::default()
+    };
+    let m = modes::solve(&sys, mesh, &params).unwrap();
+    (0..count).map(|k| m.frequency_hz(k)).collect()
+}
+
+const PINNED: [Support; 2] = [Support::Pinned, Support::Pinned];
+
+/// On the deep beam φ = 12EI/(κGA h²) ≫ 1 at fine meshes and the element's consistent mass
+/// converges at second order: halving h divides the error of modes 1–5 by 4 (±5 %), and the
+/// FE values lie above the exact ones (a Rayleigh–Ritz upper bound).
+#[test]
+fn deep_span_frequencies_converge_to_the_exact_timoshenko_values() {
+    let exact = closed_form::frequencies_hz(&deep(8, PINNED), 5).unwrap();
+    let err = |n: usize| -> Vec<f64> {
+        let f = fe_hz(&deep(n, PINNED), 5);
+        f.iter().zip(&exact).map(|(a, b)| (a - b) / b).collect()
+    };
+    let (e1, e2) = (err(64), err(128));
+    for k in 0..5 {
+        assert!(e1[k] > 0.0 && e2[k] > 0.0, "mode {}: {e1:?} {e2:?}", k + 1);
+        let rate = e1[k] / e2[k];
+        assert!((rate / 4.0 - 1.0).abs() < 0.05, "mode {}: rate {rate}", k + 1);
+    }
+    // and at 1024 elements every one of the five is within 1e-5 (the suite's case)
+    let e = err(1024);
+    assert!(e.iter().all(|v| v.abs() < 1e-5), "{e:?}");
+}
+
+/// With κGA → ∞ and no rotary inertia the Timoshenko mesh gives the Euler–Bernoulli closed form
+/// (π² √(EI/ρ)/(2π L²)·n², Blevins 1979) to the Hermite element's accuracy.
+#[test]
+fn the_shear_rigid_span_has_the_euler_bernoulli_frequencies() {
+    let mut mesh = deep(64, PINNED);
+    let s = mesh.sections[0];
+    let rigid = Section {
+        beam: Beam::Timoshenko {
+            kga: 1e25,
+            i_over_a: 0.0,
+        },
+        ..s
+    };
+    mesh.sections.iter_mut().for_each(|x| *x = rigid);
+    let f = fe_hz(&mesh, 3);
+    for (k, fk) in f.iter().enumerate() {
+        let n = (k + 1) as f64;
+        let eb = (n * std::f64::consts::PI / 10.0).powi(2) * (s.ei / s.mass).sqrt()
+            / (2.0 * std::f64::consts::PI);
+        assert!((fk / eb - 1.0).abs() < 1e-6, "mode {}: {fk} vs {eb}", k + 1);
+    }
+}
+
+/// The modal method takes a pinned–pinned Timoshenko span (both branches: 2N modes) and
+/// refuses other ends with a message naming them.
+#[test]
+fn the_modal_method_takes_only_a_simply_supported_timoshenko_span() {
+    let b = ModalBasis::for_mesh(&deep(16, PINNED), 10).unwrap();
+    assert_eq!(b.modes, 20);
+    // mode 1 is the lower branch of the exact equation
+    let exact = closed_form::frequencies_hz(&deep(8, PINNED), 1).unwrap()[0];
+    let f1 = b.omega2(1).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((f1 / exact - 1.0).abs() < 1e-14);
+    let e = ModalBasis::for_mesh(&deep(16, [Support::Fixed, Support::Pinned]), 10)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("Timoshenko") && e.contains("pinned") && e.contains("--method fe"),
+        "{e}"
+    );
+}
