@@ -31,19 +31,31 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn step_count_does_not_change_the_allocation_count() {
-    let count = |kmh: f64| {
-        let sc = samples::seed_scenario(Some(kmh)).unwrap();
-        let sys = sc.bridge.assemble().unwrap();
-        let veh = sc.vehicle().build(9.81);
-        let before = allocations();
-        let r = vbi::simulate(&sc.bridge.mesh, &sys, &veh, &sc.road, &sc.params).unwrap();
-        (allocations() - before, r.times.len())
+    // one test (the counter is global): the seed bridge as it is and as a Timoshenko beam
+    let timoshenko = vbi::Beam::Timoshenko {
+        kga: 0.5 * 79.6e9 * 2.548,
+        i_over_a: 0.174 / 2.548,
     };
-    let (a_fast, n_fast) = count(100.0);
-    let (a_slow, n_slow) = count(50.0);
-    assert!(n_slow > 2 * n_fast - 10);
-    assert_eq!(
-        a_fast, a_slow,
-        "allocations depend on the number of steps ({n_fast} vs {n_slow})"
-    );
+    for beam in [vbi::Beam::EulerBernoulli, timoshenko] {
+        let count = |kmh: f64| {
+            let mut sc = samples::seed_scenario(Some(kmh)).unwrap();
+            sc.bridge
+                .mesh
+                .sections
+                .iter_mut()
+                .for_each(|s| s.beam = beam);
+            let sys = sc.bridge.assemble().unwrap();
+            let veh = sc.vehicle().build(9.81);
+            let before = allocations();
+            let r = vbi::simulate(&sc.bridge.mesh, &sys, &veh, &sc.road, &sc.params).unwrap();
+            (allocations() - before, r.times.len())
+        };
+        let (a_fast, n_fast) = count(100.0);
+        let (a_slow, n_slow) = count(50.0);
+        assert!(n_slow > 2 * n_fast - 10);
+        assert_eq!(
+            a_fast, a_slow,
+            "{beam:?}: allocations depend on the number of steps ({n_fast} vs {n_slow})"
+        );
+    }
 }

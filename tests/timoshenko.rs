@@ -49,7 +49,11 @@ fn deep_span_frequencies_converge_to_the_exact_timoshenko_values() {
     for k in 0..5 {
         assert!(e1[k] > 0.0 && e2[k] > 0.0, "mode {}: {e1:?} {e2:?}", k + 1);
         let rate = e1[k] / e2[k];
-        assert!((rate / 4.0 - 1.0).abs() < 0.05, "mode {}: rate {rate}", k + 1);
+        assert!(
+            (rate / 4.0 - 1.0).abs() < 0.05,
+            "mode {}: rate {rate}",
+            k + 1
+        );
     }
     // and at 1024 elements every one of the five is within 1e-5 (the suite's case)
     let e = err(1024);
