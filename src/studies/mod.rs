@@ -4,4 +4,5 @@ pub mod budget;
 pub mod convergence;
 pub mod run;
 pub mod sweep;
+pub mod theory;
 pub mod validation;

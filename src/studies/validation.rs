@@ -13,7 +13,7 @@
 use crate::error::{Result, VbiError};
 use crate::input::case::{Case, CaseSource};
 use crate::input::diagnostics::{key_line, parse_toml};
-use crate::model::scenario::{BridgeModel, Method, Scenario};
+use crate::model::scenario::{Method, Scenario};
 use crate::model::vehicle::Vehicle;
 use crate::reference::analytic::{self, HingedBeam};
 use crate::results::run_result::RunResult;
@@ -90,42 +90,8 @@ pub const EMBEDDED_SUITE: &[(&str, &str)] = &[
     ),
 ];
 
-/// The suffix of a solution computed with every section an Euler–Bernoulli beam.
-pub const EULER_BERNOULLI: &str = "@euler-bernoulli";
-
-/// `mesh` with every section's beam theory Euler–Bernoulli.
-fn euler_bernoulli(mesh: &crate::model::mesh::Mesh) -> crate::model::mesh::Mesh {
-    let mut m = mesh.clone();
-    m.sections
-        .iter_mut()
-        .for_each(|s| s.beam = Default::default());
-    m
-}
-
-/// The FE frequency (Hz) of mode k and, if the mesh has one, its closed form.
-fn fe_frequency(
-    mesh: &crate::model::mesh::Mesh,
-    model: &BridgeModel,
-    k: usize,
-) -> Result<(f64, Option<f64>)> {
-    let model = BridgeModel {
-        mesh: mesh.clone(),
-        rayleigh: model.rayleigh,
-    };
-    let sys = model.assemble()?;
-    let (_, table) = crate::fe::modes::frequency_table(
-        &sys,
-        &model.mesh,
-        &crate::fe::modes::ModeParams {
-            count: k,
-            ..Default::default()
-        },
-    )?;
-    let r = table
-        .get(k - 1)
-        .ok_or_else(|| VbiError::Usage(format!("mode {k} does not exist on this mesh")))?;
-    Ok((r.frequency_hz, r.closed_form_hz))
-}
+pub use crate::studies::theory::EULER_BERNOULLI;
+use crate::studies::theory::{euler_bernoulli, frequency_pair};
 
 /// Where `validate` without `--suite` reads its cases.
 pub const DEFAULT_SUITE: &str = "validation/suite";
@@ -587,21 +553,7 @@ pub fn run_case(spec: &ValidationSpec, case: &Case, allow_large: bool) -> Result
             let k: usize = k.parse().map_err(|_| {
                 VbiError::Usage(format!("quantity `{}`: expected frequency:K", c.quantity))
             })?;
-            let model = BridgeModel::from_case(case)?;
-            let value = |which: &str| -> Result<f64> {
-                let (theory, mesh) = match which.strip_suffix(EULER_BERNOULLI) {
-                    Some(t) => (t, euler_bernoulli(&model.mesh)),
-                    None => (which, model.mesh.clone()),
-                };
-                let (f, cf) = fe_frequency(&mesh, &model, k)?;
-                match theory {
-                    "fe" => Ok(f),
-                    _ => cf.ok_or_else(|| {
-                        VbiError::Usage(format!("{}: no closed form for mode {k}", spec.name))
-                    }),
-                }
-            };
-            let (f, cf) = (value(&c.solution)?, value(&c.reference)?);
+            let (f, cf) = frequency_pair(case, &spec.name, k, &c.solution, &c.reference)?;
             rows.push(row(f, cf, (f - cf).abs() / cf));
             continue;
         }
