@@ -131,6 +131,25 @@ fn bad_case_files_give_a_one_line_error_naming_the_key_and_exit_2() {
             3,
         ),
         ("dotted", dotted, "`bridge.E`", 3),
+        // Timoshenko: a missing key points at [bridge], a bad κ at its line
+        (
+            "timoshenko-no-g",
+            format!("{GOOD}beam = \"timoshenko\"\narea = 2.5\nshear_coefficient = 0.5\n"),
+            "`bridge.G`",
+            1,
+        ),
+        (
+            "timoshenko-kappa",
+            format!("{GOOD}beam = \"timoshenko\"\nG = 8e10\narea = 2.5\nshear_coefficient = 1.6\n"),
+            "`bridge.shear_coefficient`",
+            11,
+        ),
+        (
+            "g-without-timoshenko",
+            format!("{GOOD}G = 8e10\n"),
+            "`bridge.G`",
+            8,
+        ),
     ];
     for (name, text, key, line) in cases {
         let path = d.join(format!("{name}.toml"));

@@ -201,13 +201,31 @@ pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estima
             )
         }
         Method::Modal { modes } => {
-            let n = modes as f64;
+            let mut n = modes as f64;
             // the explicit integrator's steps are bounded by the highest mode's period
             let b = sc.bridge.mesh.sections.first();
-            let omega_max = b.map_or(0.0, |b| {
+            let mut omega_max = b.map_or(0.0, |b| {
                 let beta = n * std::f64::consts::PI / sc.bridge.mesh.length();
                 (b.ei / b.mass).sqrt() * beta * beta
             });
+            // a Timoshenko span adds the upper branch: twice the modes, up to its highest ω
+            if let Some(&crate::model::mesh::Section {
+                ei,
+                mass,
+                beam: crate::model::mesh::Beam::Timoshenko { kga, i_over_a },
+                ..
+            }) = b
+            {
+                let beam = crate::reference::timoshenko::SimplySupported {
+                    length: sc.bridge.mesh.length(),
+                    ei,
+                    kga,
+                    mass,
+                    rotary: mass * i_over_a,
+                };
+                omega_max = omega_max.max(beam.omega2_shear(modes).sqrt());
+                n *= 2.0;
+            }
             let substeps = s.steps.max(s.duration * omega_max / 3.0);
             (
                 3.0 * n * n * 8.0 + n * s.nodes * 8.0,
