@@ -189,4 +189,47 @@ mod tests {
         let want = sigma * sec.mass * h;
         assert!((out[2] / want - 1.0).abs() < 1e-12, "{} vs {want}", out[2]);
     }
+
+    /// On a Timoshenko mesh the form carries the shear energy: it is xᵀ(Kx) of the assembled K,
+    /// and the operator's product is that K's.
+    #[test]
+    fn the_stiffness_form_includes_the_shear_energy() {
+        let sec = Section {
+            ei: 3.0e9,
+            mass: 5000.0,
+            damping: 0.0,
+            beam: crate::model::mesh::Beam::Timoshenko {
+                kga: 2.0e9,
+                i_over_a: 0.3,
+            },
+        };
+        let mesh = Mesh::uniform(&[10.0], &[Support::Pinned, Support::Fixed], sec, 7);
+        let sys = BridgeSystem::assemble(&mesh);
+        let n = sys.size();
+        let x: Vec<f64> = (0..n).map(|i| (0.7 * i as f64).sin() + 0.1).collect();
+        let mut kx = vec![0.0; n];
+        sys.matvec(&sys.k, &x, &mut kx);
+        let want: f64 = x.iter().zip(&kx).map(|(a, b)| a * b).sum();
+        let mut op = ShiftedOperator::new(&sys, &mesh, 0.0);
+        assert!((op.stiffness_form(&x) / want - 1.0).abs() < 1e-12);
+        assert!((sys.stiffness_form(&mesh, &x) / want - 1.0).abs() < 1e-12);
+        let mut out = vec![0.0; n];
+        op.apply(&x, &mut out);
+        let big = kx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(out
+            .iter()
+            .zip(&kx)
+            .all(|(a, b)| (a - b).abs() < 1e-12 * big));
+        // without the shear term the form would be smaller by ∫κGA γ² dx
+        let eb_part: f64 = (0..mesh.element_count())
+            .map(|e| {
+                let r = Element::of(&mesh, e).energy_rows();
+                let u = sys.dofs.gather(e, &x);
+                let dot = |a: &[f64; 4]| a.iter().zip(&u).map(|(p, q)| p * q).sum::<f64>();
+                let (k0, k1) = (dot(&r.curvature[0]), dot(&r.curvature[1]));
+                r.ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0
+            })
+            .sum();
+        assert!(eb_part < 0.999 * want, "{eb_part} vs {want}");
+    }
 }
