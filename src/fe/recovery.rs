@@ -28,8 +28,8 @@ struct ElementData {
     element: Element,
     /// 1/h, for the end forces without their divisions (`Element::end_forces_inv`)
     inv_h: f64,
-    /// the element's scales of Mₑü + Cₑu̇ (viscous c plus α M), `Element::inertia_scales`
-    scales: [f64; 4],
+    /// the element's Mₑü + Cₑu̇ (viscous c plus α M), prepared (`Element::inertia`)
+    inertia: crate::fe::element::Inertia,
 }
 
 /// Per-element data for the recovery, built once per bridge.
@@ -51,7 +51,7 @@ impl Recovery {
                     dofs: sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
                     element,
                     inv_h: 1.0 / element.length(),
-                    scales: element.inertia_scales(s.damping, sys.rayleigh_alpha),
+                    inertia: element.inertia(s.damping, sys.rayleigh_alpha),
                 }
             })
             .collect();
@@ -84,7 +84,7 @@ impl Recovery {
                 for k in 0..4 {
                     u[k] += self.beta * v[k];
                 }
-                inertia = el.element.inertia_forces(&el.scales, &a, &v);
+                inertia = el.element.inertia_forces(&el.inertia, &a, &v);
             }
             let k = el.element.end_forces_inv(&u, el.inv_h);
             *f = [0, 1, 2, 3].map(|i| k[i] + inertia[i]);
@@ -138,7 +138,7 @@ mod tests {
             );
             let (m, cm) = (el.mass(), el.damping());
             let (a, v) = ([0.3, -1.2, 0.8, 2.1], [-0.5, 0.2, 1.1, -0.7]);
-            let p = el.inertia_forces(&el.inertia_scales(c, alpha), &a, &v);
+            let p = el.inertia_forces(&el.inertia(c, alpha), &a, &v);
             for i in 0..4 {
                 let want: f64 = (0..4)
                     .map(|j| m[i][j] * a[j] + (cm[i][j] + alpha * m[i][j]) * v[j])

@@ -3,7 +3,7 @@
 //! Local DOFs: [w₀, θ₀, w₁, θ₁] (deflection upward, rotation = dw/dx). The bending moment is
 //! M = −EI w″ and the shear V = dM/dx = −EI w‴.
 
-use super::{EnergyRows, Shape};
+use super::{EnergyRows, Inertia, Shape};
 use crate::model::hermite;
 use crate::model::mesh::Section;
 
@@ -142,19 +142,21 @@ impl EulerBernoulli {
     }
 
     /// Mₑ and Cₑ + αMₑ share the pattern P: the scales ρh/420 and (c + αρ)h/420.
-    pub fn inertia_scales(&self, viscous: f64, alpha: f64) -> [f64; 4] {
+    pub fn inertia(&self, viscous: f64, alpha: f64) -> Inertia {
         let m = self.section.mass;
-        [
-            self.consistent_scale(m),
-            self.consistent_scale(viscous + alpha * m),
-            0.0,
-            0.0,
-        ]
+        Inertia {
+            scales: [
+                self.consistent_scale(m),
+                self.consistent_scale(viscous + alpha * m),
+            ],
+            matrices: None,
+        }
     }
 
     /// Mₑa + Cₑv = P(s₀a + s₁v) in one product.
     #[inline]
-    pub fn inertia_forces(&self, sc: &[f64; 4], a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
+    pub fn inertia_forces(&self, i: &Inertia, a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
+        let sc = i.scales;
         let g = [0, 1, 2, 3].map(|k| sc[0] * a[k] + sc[1] * v[k]);
         self.consistent_pattern(&g)
     }

@@ -32,6 +32,16 @@ pub enum Element {
     Timoshenko(Timoshenko),
 }
 
+/// An element's Mₑa + (Cₑ + αMₑ)v, prepared: the Euler–Bernoulli element scales its one
+/// consistent pattern (`scales`), the Timoshenko element keeps the two matrices (`matrices`,
+/// boxed so that an Euler–Bernoulli mesh's recovery data stay small).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inertia {
+    pub scales: [f64; 2],
+    /// Mₑ and Cₑ + αMₑ
+    pub matrices: Option<Box<[[[f64; 4]; 4]; 2]>>,
+}
+
 /// The rows of the strain energy uᵀKₑu = EI h (κ₀² + κ₀κ₁ + κ₁²)/3 + κGA h γ², with the end
 /// curvatures κ = `curvature`·u and the (constant) shear strain γ = `shear`·u.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,16 +134,16 @@ impl Element {
         each!(self, el => el.damping())
     }
 
-    /// The scales `inertia_forces` needs for Mₑa + (Cₑ + αMₑ)v, built once per element:
-    /// `viscous` is the section's c plus any extra viscous part, `alpha` Rayleigh's α.
-    pub fn inertia_scales(&self, viscous: f64, alpha: f64) -> [f64; 4] {
-        each!(self, el => el.inertia_scales(viscous, alpha))
+    /// What `inertia_forces` needs for Mₑa + (Cₑ + αMₑ)v, built once per element: `viscous`
+    /// is the section's c, `alpha` Rayleigh's α.
+    pub fn inertia(&self, viscous: f64, alpha: f64) -> Inertia {
+        each!(self, el => el.inertia(viscous, alpha))
     }
 
-    /// Mₑa + (Cₑ + αMₑ)v from the scales of `inertia_scales` (allocates nothing).
+    /// Mₑa + (Cₑ + αMₑ)v from `inertia` (allocates nothing).
     #[inline]
-    pub fn inertia_forces(&self, scales: &[f64; 4], a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
-        each!(self, el => el.inertia_forces(scales, a, v))
+    pub fn inertia_forces(&self, inertia: &Inertia, a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
+        each!(self, el => el.inertia_forces(inertia, a, v))
     }
 
     /// Kₑu in deformation form (rigid motions force-free to the last bit).

@@ -6,7 +6,7 @@
 //! Local DOFs: [w₀, ψ₀, w₁, ψ₁] (deflection upward, ψ the section rotation; ψ = w′ only in the
 //! limit). Bending moment M = −EI ψ′ (linear), shear V = κGA (w′ − ψ) = dM/dx (constant).
 
-use super::{EnergyRows, Shape};
+use super::{EnergyRows, Inertia, Shape};
 use crate::model::mesh::Section;
 
 /// One Timoshenko element: its section, length h, shear rigidity κGA and I/A.
@@ -229,20 +229,33 @@ impl Timoshenko {
         t.map(|row| row.map(|v| c * v))
     }
 
-    /// Scales of `inertia_forces`: translational ρ and c + αρ, rotary ρI/A and αρI/A.
-    pub fn inertia_scales(&self, viscous: f64, alpha: f64) -> [f64; 4] {
+    /// Mₑ and Cₑ + αMₑ (viscous c on the deflection, α on both inertias), kept whole.
+    pub fn inertia(&self, viscous: f64, alpha: f64) -> Inertia {
+        let (t, r) = self.mass_parts();
         let m = self.section.mass;
         let mr = m * self.i_over_a;
-        [m, viscous + alpha * m, mr, alpha * mr]
+        let (cv, cr) = (viscous + alpha * m, alpha * mr);
+        let mut matrices = [[[0.0; 4]; 4]; 2];
+        for i in 0..4 {
+            for j in 0..4 {
+                matrices[0][i][j] = m * t[i][j] + mr * r[i][j];
+                matrices[1][i][j] = cv * t[i][j] + cr * r[i][j];
+            }
+        }
+        Inertia {
+            scales: [viscous, alpha],
+            matrices: Some(Box::new(matrices)),
+        }
     }
 
-    /// Mₑa + Cₑv = T(s₀a + s₁v) + R(s₂a + s₃v), T and R from `mass_parts`.
+    /// Mₑa + (Cₑ + αMₑ)v from the kept matrices (rebuilt from `scales` if none were kept).
     #[inline]
-    pub fn inertia_forces(&self, sc: &[f64; 4], a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
-        let (t, r) = self.mass_parts();
-        let gt = [0, 1, 2, 3].map(|k| sc[0] * a[k] + sc[1] * v[k]);
-        let gr = [0, 1, 2, 3].map(|k| sc[2] * a[k] + sc[3] * v[k]);
-        [0, 1, 2, 3].map(|i| (0..4).map(|j| t[i][j] * gt[j] + r[i][j] * gr[j]).sum())
+    pub fn inertia_forces(&self, i: &Inertia, a: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
+        let Some(mc) = &i.matrices else {
+            return self.inertia_forces(&self.inertia(i.scales[0], i.scales[1]), a, v);
+        };
+        let [m, c] = &**mc;
+        [0, 1, 2, 3].map(|r| (0..4).map(|j| m[r][j] * a[j] + c[r][j] * v[j]).sum())
     }
 
     /// ∫ q N_w dx of a uniform load q: the Hermite values, for every φ.
