@@ -50,7 +50,26 @@ pub use fe::{modes, statics};
 pub use input::{diagnostics, mesh_file};
 pub use progress::with_hook;
 pub use reference::{analytic, closed_form};
-pub use report::{figures, output, plot, tables};
+pub use report::{convergence_files, tables};
+
+/// The seed's figures: their data (`Figure`), drawing, CSV files and the specs of a sweep's set.
+pub mod figures {
+    pub use crate::report::figure_specs::sweep_figures;
+    pub use crate::report::figures::*;
+}
+
+/// Line plots and waterfalls (PNG and SVG, fonts from the dejavu crate).
+pub mod plot {
+    pub use crate::report::plot::*;
+    pub use crate::report::plot_waterfall::Waterfall;
+}
+
+/// Output files written whole or not at all, and output directories swapped in at the end.
+pub mod output {
+    pub use crate::report::output::*;
+    pub use crate::report::output_dir::OutputDir;
+    pub use crate::report::tables::{run_files, sweep_files};
+}
 pub use results::{response, weighting};
 
 /// ISO 2631-1 measures (`results::comfort`) and the acceleration histories they read
@@ -61,4 +80,5 @@ pub mod comfort {
     };
     pub use crate::results::comfort::*;
 }
-pub use studies::{budget, convergence, validation};
+pub use studies::compare::rel_l2;
+pub use studies::{budget, convergence, crossing, figure_runs, lift_off, validation};

@@ -2,6 +2,7 @@
 //! differs) and against the FE solution of the same crossing.
 
 use vbi::analytic::{self, HingedBeam};
+use vbi::rel_l2;
 use vbi::samples;
 use vbi::BridgeSystem;
 use vbi::DopriParams;
@@ -13,11 +14,6 @@ use vbi::{Mesh, Section};
 use vbi::{MovingForce, MovingMass, Vehicle};
 
 const SEC: Section = samples::SECTION;
-
-fn rel_l2(a: &[f64], b: &[f64]) -> f64 {
-    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
-    (num / b.iter().map(|y| y * y).sum::<f64>()).sqrt()
-}
 
 fn mesh(n: usize) -> Mesh {
     samples::seed_mesh(n)

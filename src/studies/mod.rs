@@ -1,8 +1,11 @@
 //! Many runs: speed sweeps, convergence studies, the validation suite and resource budgets.
 
 pub mod budget;
+pub mod compare;
 pub mod convergence;
+pub mod crossing;
+pub mod figure_runs;
+pub mod lift_off;
 pub mod run;
 pub mod sweep;
-pub mod theory;
 pub mod validation;
