@@ -15,7 +15,6 @@
 //! shear V = κGA (w′ − ψ).
 
 use crate::error::{Result, VbiError};
-use crate::modal::integrator::ModalBasis;
 use crate::model::mesh::{Beam, Mesh};
 use crate::model::support::Support;
 use crate::reference::timoshenko::SimplySupported;
@@ -66,13 +65,23 @@ impl ShearModes {
         self.modes.len()
     }
 
+    /// The wavenumber index j of mode i (k = jπ/L).
+    pub fn wavenumber_index(&self, i: usize) -> usize {
+        self.modes[i - 1].0
+    }
+
+    /// Nᵢ/ρ of mode i: 1 + (I/A) Ψᵢ².
+    pub fn mass_factor(&self, i: usize) -> f64 {
+        self.modes[i - 1].3
+    }
+
     /// ω² of mode i (1-based).
     pub fn omega2(&self, i: usize) -> f64 {
         self.modes[i - 1].1
     }
 
     /// [w, w′, −M/EI, −V/EI] of mode i at local x (per unit amplitude).
-    fn recovery(&self, i: usize, x: f64) -> [f64; 4] {
+    pub fn recovery(&self, i: usize, x: f64) -> [f64; 4] {
         let b = &self.beam;
         let (j, _, psi, _) = self.modes[i - 1];
         let (a, k) = ((2.0 / b.length).sqrt(), b.wavenumber(j));
@@ -83,30 +92,5 @@ impl ShearModes {
             -a * psi * k * s,
             -b.kga * a * (k - psi) * c / b.ei,
         ]
-    }
-}
-
-impl ModalBasis {
-    /// The wavenumber index j of sine mode i (k = jπ/L): i, or on a Timoshenko beam the
-    /// index of mode i's branch.
-    pub(crate) fn sine_index(&self, i: usize) -> usize {
-        self.shear.as_ref().map_or(i, |s| s.modes[i - 1].0)
-    }
-
-    /// Nᵢ, the generalised mass of mode i: ρ, plus the rotary inertia on a Timoshenko beam.
-    pub fn generalized_mass(&self, i: usize) -> f64 {
-        match &self.shear {
-            None => self.rho,
-            Some(s) => self.rho * s.modes[i - 1].3,
-        }
-    }
-
-    /// [w, w′, −M/EI, −V/EI] of mode i at global x: what the recorder reads (`shape` for an
-    /// Euler–Bernoulli beam, where M = −EI w″ and V = −EI w‴).
-    pub fn recovery_shape(&self, i: usize, x: f64) -> [f64; 4] {
-        match &self.shear {
-            None => self.shape(i, x),
-            Some(s) => s.recovery(i, x - self.x0),
-        }
     }
 }
