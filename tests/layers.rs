@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// Import order, lowest first: a layer may use the layers before it and itself.
-const LAYERS: [(&str, u32); 12] = [
+const LAYERS: [(&str, u32); 13] = [
     ("error", 0),
     ("progress", 0),
     ("model", 1),
@@ -18,7 +18,8 @@ const LAYERS: [(&str, u32); 12] = [
     ("samples", 5),
     ("studies", 6),
     ("report", 7),
-    ("cli", 8),
+    ("campaign", 8),
+    ("cli", 9),
 ];
 
 fn rank(layer: &str) -> Option<u32> {
