@@ -56,6 +56,11 @@ fn closed_form(sc: &Scenario, modes: usize) -> Result<Solved> {
             ))
         }
     };
+    if mesh.sections.iter().any(|s| s.beam != Default::default()) {
+        return Err(VbiError::Usage(
+            "closed-form reference: Frýba's series is for an Euler–Bernoulli beam".into(),
+        ));
+    }
     let b = crate::modal::integrator::ModalBasis::for_mesh(mesh, 1)?;
     if crate::reference::closed_form::SingleSpan::from_ends(mesh.supports[0].1, mesh.supports[1].1)
         != Some(crate::reference::closed_form::SingleSpan::PinnedPinned)
@@ -172,6 +177,11 @@ fn quasi_static(sc: &Scenario) -> Result<Solved> {
 }
 
 pub(super) fn solve(sc: &Scenario, spec: &str) -> Result<Solved> {
+    if let Some(spec) = spec.strip_suffix(super::EULER_BERNOULLI) {
+        let mut eb = sc.clone();
+        eb.bridge.mesh = super::theory::euler_bernoulli(&sc.bridge.mesh);
+        return solve(&eb, spec);
+    }
     match spec {
         "fe" => Ok(Solved::from_run(&sc.run_with(Method::Fe)?)),
         "static" => quasi_static(sc),
@@ -189,7 +199,7 @@ pub(super) fn solve(sc: &Scenario, spec: &str) -> Result<Solved> {
 pub(super) fn check_budget(sc: &Scenario, spec: &str, allow_large: bool) -> Result<()> {
     use crate::studies::budget;
     let modes = |s: &str| modes_of(s, "solution");
-    let est = match spec {
+    let est = match spec.strip_suffix(super::EULER_BERNOULLI).unwrap_or(spec) {
         "fe" => budget::crossing(sc, Method::Fe, false)?,
         "static" => budget::quasi_static(sc)?,
         s if s.starts_with("modal:") => {

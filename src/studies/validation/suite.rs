@@ -63,6 +63,18 @@ pub const EMBEDDED_SUITE: &[(&str, &str)] = &[
         "07-right-to-left.toml",
         include_str!("../../../validation/suite/07-right-to-left.toml"),
     ),
+    (
+        "08-timoshenko-deep-frequencies.toml",
+        include_str!("../../../validation/suite/08-timoshenko-deep-frequencies.toml"),
+    ),
+    (
+        "09-timoshenko-slender.toml",
+        include_str!("../../../validation/suite/09-timoshenko-slender.toml"),
+    ),
+    (
+        "10-timoshenko-deep-moving-force.toml",
+        include_str!("../../../validation/suite/10-timoshenko-deep-moving-force.toml"),
+    ),
 ];
 
 /// Where `validate` without `--suite` reads its cases.
@@ -189,7 +201,7 @@ impl ValidationSpec {
                 }
             }
             for (key, spec) in [("solution", &c.solution), ("reference", &c.reference)] {
-                let ok = match spec.as_str() {
+                let ok = match spec.strip_suffix(super::EULER_BERNOULLI).unwrap_or(spec) {
                     "fe" | "static" => true,
                     "closed-form" => frequency.is_some(),
                     s => s
@@ -200,7 +212,7 @@ impl ValidationSpec {
                 if !ok {
                     return Err(err(
                         key,
-                        format!("`{spec}`: expected fe, static, modal:N or closed-form:N (N modes >= 1; a frequency check takes closed-form)"),
+                        format!("`{spec}`: expected fe, static, modal:N or closed-form:N (N modes >= 1; a frequency check takes fe or closed-form), optionally ending in {}", super::EULER_BERNOULLI),
                     ));
                 }
             }
