@@ -12,7 +12,7 @@
 //! the result is the residual as if computed in twice the working precision.
 
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::element::Element;
+use crate::fe::element::{Element, EnergyRows};
 use crate::model::mesh::Mesh;
 
 /// An element's stiffness matrix and its four equation numbers.
@@ -24,8 +24,8 @@ pub struct ShiftedOperator<'a> {
     sys: &'a BridgeSystem,
     elements: Vec<ElementStiffness>,
     springs: Vec<(usize, f64)>,
-    /// per element: N'' at both ends (1/m²) and EI h
-    curvature: Vec<([f64; 4], [f64; 4], f64)>,
+    /// per element: the rows of its strain energy (end curvatures, shear strain)
+    energy: Vec<EnergyRows>,
     sigma_m: Vec<f64>,
     lo: Vec<f64>,
 }
@@ -63,13 +63,13 @@ impl<'a> ShiftedOperator<'a> {
                 }
             }
         }
-        let curvature = (0..mesh.element_count())
-            .map(|e| Element::of(mesh, e).end_curvature_rows())
+        let energy = (0..mesh.element_count())
+            .map(|e| Element::of(mesh, e).energy_rows())
             .collect();
         ShiftedOperator {
             sys,
             elements,
-            curvature,
+            energy,
             springs,
             sigma_m: sys.m.iter().map(|m| sigma * m).collect(),
             lo: vec![0.0; sys.size()],
@@ -86,23 +86,31 @@ impl<'a> ShiftedOperator<'a> {
         self.accumulate(x, None, out);
     }
 
-    /// `xᵀ K x` as ∫ EI (w'')² dx plus the support springs, each element's end curvatures
-    /// κ = N''·u summed exactly (the four terms cancel to a part in (L/h)² for a smooth x).
+    /// `xᵀ K x` as ∫ EI κ² dx (+ ∫ κGA γ² dx for a shear-deformable element) plus the support
+    /// springs, each element's end curvatures κ = N''·u (and shear strain γ) summed exactly
+    /// (the four terms cancel to a part in (L/h)² for a smooth x).
     /// Not `x · (K x)`: that is first-order sensitive to the rounding of Kₑ's entries 12EI/h³ …
     /// (1.7e-8 relative at 20,000 elements), the curvatures only to that of N'' (ε L/h).
     pub fn stiffness_form(&self, x: &[f64]) -> f64 {
         let mut sum = 0.0;
         for (e, (_, map)) in self.elements.iter().enumerate() {
-            let (b0, b1, ei_h) = self.curvature[e];
+            let rows = &self.energy[e];
+            let [b0, b1] = rows.curvature;
             let (mut k0, mut l0, mut k1, mut l1) = (0.0, 0.0, 0.0, 0.0);
+            let (mut g, mut lg) = (0.0, 0.0);
             for (k, d) in map.iter().enumerate() {
                 if let Some(j) = *d {
                     exact_add(&mut k0, &mut l0, b0[k], x[j]);
                     exact_add(&mut k1, &mut l1, b1[k], x[j]);
+                    exact_add(&mut g, &mut lg, rows.shear[k], x[j]);
                 }
             }
             let (k0, k1) = (k0 + l0, k1 + l1);
-            sum += ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0;
+            sum += rows.ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0;
+            if rows.kga_h != 0.0 {
+                let g = g + lg;
+                sum += rows.kga_h * g * g;
+            }
         }
         for &(d, s) in &self.springs {
             sum += s * x[d] * x[d];
@@ -180,5 +188,48 @@ mod tests {
         let h = 100.0 / 3000.0;
         let want = sigma * sec.mass * h;
         assert!((out[2] / want - 1.0).abs() < 1e-12, "{} vs {want}", out[2]);
+    }
+
+    /// On a Timoshenko mesh the form carries the shear energy: it is xᵀ(Kx) of the assembled K,
+    /// and the operator's product is that K's.
+    #[test]
+    fn the_stiffness_form_includes_the_shear_energy() {
+        let sec = Section {
+            ei: 3.0e9,
+            mass: 5000.0,
+            damping: 0.0,
+            beam: crate::model::mesh::Beam::Timoshenko {
+                kga: 2.0e9,
+                i_over_a: 0.3,
+            },
+        };
+        let mesh = Mesh::uniform(&[10.0], &[Support::Pinned, Support::Fixed], sec, 7);
+        let sys = BridgeSystem::assemble(&mesh);
+        let n = sys.size();
+        let x: Vec<f64> = (0..n).map(|i| (0.7 * i as f64).sin() + 0.1).collect();
+        let mut kx = vec![0.0; n];
+        sys.matvec(&sys.k, &x, &mut kx);
+        let want: f64 = x.iter().zip(&kx).map(|(a, b)| a * b).sum();
+        let mut op = ShiftedOperator::new(&sys, &mesh, 0.0);
+        assert!((op.stiffness_form(&x) / want - 1.0).abs() < 1e-12);
+        assert!((sys.stiffness_form(&mesh, &x) / want - 1.0).abs() < 1e-12);
+        let mut out = vec![0.0; n];
+        op.apply(&x, &mut out);
+        let big = kx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(out
+            .iter()
+            .zip(&kx)
+            .all(|(a, b)| (a - b).abs() < 1e-12 * big));
+        // without the shear term the form would be smaller by ∫κGA γ² dx
+        let eb_part: f64 = (0..mesh.element_count())
+            .map(|e| {
+                let r = Element::of(&mesh, e).energy_rows();
+                let u = sys.dofs.gather(e, &x);
+                let dot = |a: &[f64; 4]| a.iter().zip(&u).map(|(p, q)| p * q).sum::<f64>();
+                let (k0, k1) = (dot(&r.curvature[0]), dot(&r.curvature[1]));
+                r.ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0
+            })
+            .sum();
+        assert!(eb_part < 0.999 * want, "{eb_part} vs {want}");
     }
 }

@@ -11,128 +11,16 @@
 //! φᵢ(ξ) (eq. 13); a rigid mass adds m φᵢφₖ to the mass matrix and its convective terms (eq. 4).
 
 use crate::error::{Result, VbiError};
+pub use crate::modal::basis::ModalBasis;
 use crate::modal::dopri::{Dopri, DopriParams};
-use crate::modal::eigenfunctions::{ModeFamily, ModeShape};
 use crate::model::mesh::Mesh;
 use crate::model::road::Road;
 use crate::model::run_params::{exit_time, RunParams};
-use crate::model::support::Support;
 use crate::model::traffic::{Placement, Traffic};
 use crate::model::vehicle::{Axle, Contact, VehicleSystem};
 use crate::results::recorder::{ProbeSample, Recorder, VehicleSample};
 use crate::results::run_result::RunResult;
 use nalgebra::DMatrix;
-use std::f64::consts::PI;
-
-/// The assumed modes of a uniform single span.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModalBasis {
-    pub modes: usize,
-    pub length: f64,
-    pub x0: f64,
-    pub ei: f64,
-    pub rho: f64,
-    pub c: f64,
-    kind: BasisKind,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-enum BasisKind {
-    /// φᵢ = √(2/L) sin(iπx/L), seed eq. (24)
-    Sine,
-    /// exact clamped-family eigenfunctions (`eigenfunctions.rs`); `mirrored` when the clamped
-    /// end is on the right, φ(x) = φ̃(L − x)
-    Exact {
-        shapes: Vec<ModeShape>,
-        mirrored: bool,
-    },
-}
-
-impl ModalBasis {
-    /// The basis for a mesh: a uniform single span with classical ends.
-    pub fn for_mesh(mesh: &Mesh, modes: usize) -> Result<ModalBasis> {
-        let fail = |why: &str| {
-            Err(VbiError::Usage(format!(
-                "the modal method needs {why}; use --method fe for this bridge"
-            )))
-        };
-        if modes == 0 {
-            return Err(VbiError::Usage("--modes must be at least 1".into()));
-        }
-        if !mesh.is_uniform() {
-            return fail("a uniform section");
-        }
-        if mesh.supports.len() != 2
-            || mesh.supports[0].0 != 0
-            || mesh.supports[1].0 != mesh.nodes.len() - 1
-        {
-            return fail("a single span with supports only at its two ends");
-        }
-        use Support::*;
-        let exact = |family: ModeFamily, mirrored: bool| BasisKind::Exact {
-            shapes: (1..=modes)
-                .map(|i| ModeShape::new(family, i, mesh.length()))
-                .collect(),
-            mirrored,
-        };
-        let kind = match (mesh.supports[0].1, mesh.supports[1].1) {
-            (Pinned, Pinned) => BasisKind::Sine,
-            (Fixed, Fixed) => exact(ModeFamily::FixedFixed, false),
-            (Fixed, Free) => exact(ModeFamily::FixedFree, false),
-            (Free, Fixed) => exact(ModeFamily::FixedFree, true),
-            (Fixed, Pinned) => exact(ModeFamily::FixedPinned, false),
-            (Pinned, Fixed) => exact(ModeFamily::FixedPinned, true),
-            (a, b) => return fail(&format!("ends among pinned–pinned, fixed–fixed, fixed–free and fixed–pinned (got {a}–{b}: rigid-body or elastic supports)")),
-        };
-        let s = mesh.sections[0];
-        Ok(ModalBasis {
-            modes,
-            length: mesh.length(),
-            x0: mesh.start(),
-            ei: s.ei,
-            rho: s.mass,
-            c: s.damping,
-            kind,
-        })
-    }
-
-    /// ω² of mode i (1-based) = Sᵢ/Nᵢ = EI βᵢ⁴/ρ.
-    pub fn omega2(&self, i: usize) -> f64 {
-        let b = self.beta(i);
-        self.ei * b.powi(4) / self.rho
-    }
-
-    fn beta(&self, i: usize) -> f64 {
-        match &self.kind {
-            BasisKind::Sine => i as f64 * PI / self.length,
-            BasisKind::Exact { shapes, .. } => shapes[i - 1].beta(),
-        }
-    }
-
-    /// [φ, φ', φ'', φ'''] of mode i at global x on the span.
-    pub fn shape(&self, i: usize, x: f64) -> [f64; 4] {
-        let xl = x - self.x0;
-        match &self.kind {
-            BasisKind::Sine => {
-                let a = (2.0 / self.length).sqrt();
-                let k = self.beta(i);
-                let (s, c) = (k * xl).sin_cos();
-                [a * s, a * k * c, -a * k * k * s, -a * k * k * k * c]
-            }
-            BasisKind::Exact {
-                shapes,
-                mirrored: false,
-            } => shapes[i - 1].derivatives(xl),
-            BasisKind::Exact {
-                shapes,
-                mirrored: true,
-            } => {
-                let [p, d1, d2, d3] = shapes[i - 1].derivatives(self.length - xl);
-                [p, -d1, d2, -d3]
-            }
-        }
-    }
-}
 
 /// Run one crossing with the modal method; the result has the same layout as the FE one, with
 /// the field sampled at the mesh nodes.
@@ -158,6 +46,8 @@ pub fn simulate_modal_traffic(
     dopri: DopriParams,
 ) -> Result<RunResult> {
     params.validate()?;
+    // take-offs and landings are kinks the adaptive step would have to locate as events
+    params.bonded_only("the modal method (its adaptive Dormand–Prince integrator does not locate take-offs and landings)")?;
     let vehicle = &traffic.system;
     let n = basis.modes;
     let nv = vehicle.dofs();
@@ -172,7 +62,7 @@ pub fn simulate_modal_traffic(
     let nodes = mesh.envelope_points(params.envelope_spacing);
     let table = |x: &f64| {
         (1..=n)
-            .map(|i| basis.shape(i, *x))
+            .map(|i| basis.recovery_shape(i, *x))
             .collect::<Vec<[f64; 4]>>()
     };
     let grid: Vec<Vec<[f64; 4]>> = nodes.iter().map(table).collect();
@@ -382,8 +272,8 @@ fn right_hand_side<'a>(
         let (z, rest) = rest.split_at(nv);
         let (qd, zd) = rest.split_at(n);
         for i in 0..n {
-            // N q̈ + c q̇ + S q: per unit ρ after the division below
-            fq[i] = -basis.c * qd[i] - basis.rho * omega2[i] * q[i];
+            // N q̈ + c q̇ + S q: per unit N after the division below
+            fq[i] = -basis.c * qd[i] - basis.generalized_mass(i + 1) * omega2[i] * q[i];
         }
         for i in 0..nv {
             fv[i] = -(0..nv)
@@ -443,7 +333,7 @@ fn right_hand_side<'a>(
             rigid_accelerations(basis, traffic, params, t, &phi, &fq, &mut mq, qdd);
         } else {
             for i in 0..n {
-                dx[n + nv + i] = fq[i] / basis.rho;
+                dx[n + nv + i] = fq[i] / basis.generalized_mass(i + 1);
             }
         }
         for i in 0..nv {
@@ -452,7 +342,7 @@ fn right_hand_side<'a>(
     })
 }
 
-/// q̈ from (ρ I + Σ m φ φᵀ) q̈ = f with the rigid masses on the deck at t (NaN when singular).
+/// q̈ from (diag Nᵢ + Σ m φ φᵀ) q̈ = f with the rigid masses on the deck at t (NaN when singular).
 #[allow(clippy::too_many_arguments)]
 fn rigid_accelerations(
     basis: &ModalBasis,
@@ -468,7 +358,7 @@ fn rigid_accelerations(
     let vehicle = &traffic.system;
     mq.fill(0.0);
     for i in 0..n {
-        mq[(i, i)] = basis.rho;
+        mq[(i, i)] = basis.generalized_mass(i + 1);
     }
     for (a, ax) in vehicle.axles.iter().enumerate() {
         if let Contact::Rigid { mass } = ax.contact {

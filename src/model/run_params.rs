@@ -36,6 +36,20 @@ pub struct RunParams {
     /// refine each step's solve (iterative refinement with a deformation-form residual):
     /// `None` decides from the bridge's measured round-off (`coupled::REFINE_ABOVE`)
     pub refine: Option<bool>,
+    /// how tyres meet the road: glued (`Bonded`, the seed's model) or able to leave it
+    pub contact: ContactModel,
+}
+
+/// `run.contact`: whether a tyre may leave the road.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactModel {
+    /// tyres stay glued to the road; a tensile tyre force is only reported (`ContactLoss`)
+    #[default]
+    Bonded,
+    /// a tyre whose force would become tensile leaves the road and lands when its
+    /// compression is positive again (`fe/stepper.rs`)
+    Unilateral,
 }
 
 impl RunParams {
@@ -92,11 +106,25 @@ impl Default for RunParams {
             envelope_spacing: None,
             direction: Direction::LeftToRight,
             refine: None,
+            contact: ContactModel::Bonded,
         }
     }
 }
 
 impl RunParams {
+    /// Refuse unilateral contact in a solver (`what`, with the reason) that supports only
+    /// bonded tyres.
+    pub fn bonded_only(&self, what: &str) -> Result<()> {
+        if self.contact == ContactModel::Unilateral {
+            return Err(VbiError::input(
+                "",
+                "run.contact",
+                format!("= \"unilateral\" is not supported by {what}: use the FE method, or run.contact = \"bonded\""),
+            ));
+        }
+        Ok(())
+    }
+
     pub fn validate(&self) -> Result<()> {
         let bad = |k: &str, m: String| Err(VbiError::input("", k, m));
         if !(self.speed.is_finite() && self.speed > 0.0) {

@@ -7,11 +7,14 @@
 //! `deflection_history` and `moment_history` (first probe), `body_history` (vehicle DOF 1),
 //! `contact_history` (axle 1) — compared by relative L2 over the record — and `y_maxmax`,
 //! `m_maxmax` (relative difference), and `frequency:K` (mode K, FE against the closed form).
+//! A solution or reference ending in `@euler-bernoulli` is the same case with every section an
+//! Euler–Bernoulli beam (a Timoshenko case against its shear-rigid twin).
 
 mod report;
 mod run;
 mod solve;
 mod suite;
+mod theory;
 
 pub use report::report;
 pub use run::{run_case, run_suite};
@@ -19,6 +22,7 @@ pub use suite::{
     load, parse, suite, suite_files, Check, SuiteCase, ValidationSpec, DEFAULT_SUITE,
     EMBEDDED_SUITE, QUANTITIES,
 };
+pub use theory::EULER_BERNOULLI;
 
 /// One row of the report.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,7 +5,7 @@ use super::suite::{parse, SuiteCase, ValidationSpec};
 use super::Row;
 use crate::error::{Result, VbiError};
 use crate::input::case::Case;
-use crate::model::scenario::{BridgeModel, Scenario};
+use crate::model::scenario::Scenario;
 use crate::studies::compare::{peak_abs, rel_l2};
 
 /// Run every case of a suite in parallel; a case that cannot be read or run becomes one error
@@ -66,23 +66,9 @@ pub fn run_case(spec: &ValidationSpec, case: &Case, allow_large: bool) -> Result
             let k: usize = k.parse().map_err(|_| {
                 VbiError::Usage(format!("quantity `{}`: expected frequency:K", c.quantity))
             })?;
-            let model = BridgeModel::from_case(case)?;
-            let sys = model.assemble()?;
-            let (_, table) = crate::fe::modes::frequency_table(
-                &sys,
-                &model.mesh,
-                &crate::fe::modes::ModeParams {
-                    count: k,
-                    ..Default::default()
-                },
-            )?;
-            let r = table
-                .get(k - 1)
-                .ok_or_else(|| VbiError::Usage(format!("mode {k} does not exist on this mesh")))?;
-            let cf = r.closed_form_hz.ok_or_else(|| {
-                VbiError::Usage(format!("{}: no closed form for mode {k}", spec.name))
-            })?;
-            rows.push(row(r.frequency_hz, cf, (r.frequency_hz - cf).abs() / cf));
+            let (f, cf) =
+                super::theory::frequency_pair(case, &spec.name, k, &c.solution, &c.reference)?;
+            rows.push(row(f, cf, (f - cf).abs() / cf));
             continue;
         }
         let (a, b) = (

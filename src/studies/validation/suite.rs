@@ -64,12 +64,24 @@ pub const EMBEDDED_SUITE: &[(&str, &str)] = &[
         include_str!("../../../validation/suite/07-right-to-left.toml"),
     ),
     (
-        "08-two-half-cars.toml",
-        include_str!("../../../validation/suite/08-two-half-cars.toml"),
+        "08-timoshenko-deep-frequencies.toml",
+        include_str!("../../../validation/suite/08-timoshenko-deep-frequencies.toml"),
     ),
     (
-        "09-meeting-forces.toml",
-        include_str!("../../../validation/suite/09-meeting-forces.toml"),
+        "09-timoshenko-slender.toml",
+        include_str!("../../../validation/suite/09-timoshenko-slender.toml"),
+    ),
+    (
+        "10-timoshenko-deep-moving-force.toml",
+        include_str!("../../../validation/suite/10-timoshenko-deep-moving-force.toml"),
+    ),
+    (
+        "11-two-half-cars.toml",
+        include_str!("../../../validation/suite/11-two-half-cars.toml"),
+    ),
+    (
+        "12-meeting-forces.toml",
+        include_str!("../../../validation/suite/12-meeting-forces.toml"),
     ),
 ];
 
@@ -197,7 +209,7 @@ impl ValidationSpec {
                 }
             }
             for (key, spec) in [("solution", &c.solution), ("reference", &c.reference)] {
-                let ok = match spec.as_str() {
+                let ok = match spec.strip_suffix(super::EULER_BERNOULLI).unwrap_or(spec) {
                     "fe" | "static" => true,
                     "closed-form" => frequency.is_some(),
                     s => s
@@ -208,7 +220,7 @@ impl ValidationSpec {
                 if !ok {
                     return Err(err(
                         key,
-                        format!("`{spec}`: expected fe, static, modal:N or closed-form:N (N modes >= 1; a frequency check takes closed-form)"),
+                        format!("`{spec}`: expected fe, static, modal:N or closed-form:N (N modes >= 1; a frequency check takes fe or closed-form), optionally ending in {}", super::EULER_BERNOULLI),
                     ));
                 }
             }
