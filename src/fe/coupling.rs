@@ -5,7 +5,7 @@
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::contact::ContactPoint;
-use crate::fe::factor::SpdFactor;
+use crate::fe::factor::factor_bridge;
 use crate::model::mesh::Mesh;
 use crate::model::vehicle::{Contact, VehicleSystem};
 use nalgebra::DMatrix;
@@ -75,12 +75,7 @@ pub fn initial_acceleration(
     if f.iter().all(|&v| v == 0.0) {
         return Ok(());
     }
-    let mut fac = SpdFactor::with_columns(sys, &sys.m, 1 + rigid.len()).map_err(|e| {
-        VbiError::Numerical(format!(
-            "the bridge mass matrix is not positive definite {}",
-            e.explain(mesh, sys)
-        ))
-    })?;
+    let mut fac = factor_bridge(mesh, sys, &sys.m, 1 + rigid.len(), "the bridge mass matrix")?;
     let m = rigid.len();
     let mut block = vec![0.0; n * (1 + m)];
     block[..n].copy_from_slice(&f);

@@ -5,7 +5,7 @@
 
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::factor::SpdFactor;
+use crate::fe::factor::{factor_bridge, SpdFactor};
 use crate::fe::newmark::Newmark;
 use crate::fe::statics::StaticSolver;
 use crate::model::mesh::Mesh;
@@ -51,12 +51,13 @@ impl<'a> PreparedBridge<'a> {
         let nm = Newmark::new(params.beta, params.gamma, params.dt)?;
         let a_vals = sys.combine(&[(1.0, &sys.k), (nm.a0, &sys.m), (nm.a1, &sys.c)]);
         FACTORISATIONS.fetch_add(1, Ordering::Relaxed);
-        let factor = SpdFactor::with_columns(sys, &a_vals, columns).map_err(|e| {
-            VbiError::Numerical(format!(
-                "the effective bridge matrix K + a0 M + a1 C is not positive definite {}",
-                e.explain(mesh, sys)
-            ))
-        })?;
+        let factor = factor_bridge(
+            mesh,
+            sys,
+            &a_vals,
+            columns,
+            "the effective bridge matrix K + a0 M + a1 C",
+        )?;
         // iterative refinement, where the bridge's round-off would show (StaticSolver)
         let refine = match params.refine {
             Some(r) => r,
