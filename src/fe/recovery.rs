@@ -25,6 +25,10 @@ pub struct PointLoad {
 #[derive(Debug, Clone)]
 struct ElementData {
     dofs: [usize; 4],
+    /// the Euler–Bernoulli element's constants for `EbForces::dynamic` (`None`: Timoshenko)
+    eb: Option<EbForces>,
+    /// `Some(j)` when `dofs` is j, j + 1, j + 2, j + 3 (no constrained DOF): read as one slice
+    first: Option<usize>,
     element: Element,
     /// 1/h, for the end forces without their divisions (`Element::end_forces_inv`)
     inv_h: f64,
@@ -47,11 +51,20 @@ impl Recovery {
         let elements = (0..mesh.element_count())
             .map(|e| {
                 let (element, s) = (Element::of(mesh, e), mesh.sections[e]);
+                let inertia = element.inertia(s.damping, sys.rayleigh_alpha);
+                let eb = match element {
+                    Element::EulerBernoulli(el) => Some(EbForces::new(&el, &inertia)),
+                    Element::Timoshenko(_) => None,
+                };
+                let dofs = sys.dofs.element(e).map(|d| d.unwrap_or(pad));
+                let first = (0..4).all(|k| dofs[k] == dofs[0] + k).then_some(dofs[0]);
                 ElementData {
-                    dofs: sys.dofs.element(e).map(|d| d.unwrap_or(pad)),
+                    dofs,
+                    first,
+                    eb,
                     element,
                     inv_h: 1.0 / element.length(),
-                    inertia: element.inertia(s.damping, sys.rayleigh_alpha),
+                    inertia,
                 }
             })
             .collect();
@@ -73,21 +86,41 @@ impl Recovery {
         moment: &mut [f64],
         shear: &mut [f64],
     ) {
-        for (el, f) in self.elements.iter().zip(self.forces.iter_mut()) {
-            let d = el.dofs;
-            let mut u = [y[d[0]], y[d[1]], y[d[2]], y[d[3]]];
-            let mut inertia = [0.0; 4];
-            if let Some((yd, ydd)) = rates {
-                let v = [yd[d[0]], yd[d[1]], yd[d[2]], yd[d[3]]];
-                let a = [ydd[d[0]], ydd[d[1]], ydd[d[2]], ydd[d[3]]];
-                // Kₑu + β Kₑu̇ in one deformation-form evaluation
-                for k in 0..4 {
-                    u[k] += self.beta * v[k];
+        match rates {
+            Some((yd, ydd)) => {
+                for (el, f) in self.elements.iter().zip(self.forces.iter_mut()) {
+                    let (u, v, a) = match el.first {
+                        // one bounds check per vector instead of four
+                        Some(j) => (four(y, j), four(yd, j), four(ydd, j)),
+                        None => {
+                            let d = el.dofs;
+                            (
+                                [y[d[0]], y[d[1]], y[d[2]], y[d[3]]],
+                                [yd[d[0]], yd[d[1]], yd[d[2]], yd[d[3]]],
+                                [ydd[d[0]], ydd[d[1]], ydd[d[2]], ydd[d[3]]],
+                            )
+                        }
+                    };
+                    *f = match &el.eb {
+                        Some(eb) => eb.dynamic(&u, &v, &a, self.beta),
+                        None => {
+                            // Kₑu + β Kₑu̇ in one deformation-form evaluation
+                            let ub = [0, 1, 2, 3].map(|k| u[k] + self.beta * v[k]);
+                            let inertia = el.element.inertia_forces(&el.inertia, &a, &v);
+                            let k = el.element.end_forces_inv(&ub, el.inv_h);
+                            [0, 1, 2, 3].map(|i| k[i] + inertia[i])
+                        }
+                    };
                 }
-                inertia = el.element.inertia_forces(&el.inertia, &a, &v);
             }
-            let k = el.element.end_forces_inv(&u, el.inv_h);
-            *f = [0, 1, 2, 3].map(|i| k[i] + inertia[i]);
+            None => {
+                for (el, f) in self.elements.iter().zip(self.forces.iter_mut()) {
+                    let u = el.dofs.map(|i| y[i]);
+                    let k = el.element.end_forces_inv(&u, el.inv_h);
+                    // + 0.0: the static recovery's sum with zero inertia, to the bit
+                    *f = [0, 1, 2, 3].map(|i| k[i] + 0.0);
+                }
+            }
         }
         for l in loads {
             for k in 0..4 {
@@ -97,14 +130,99 @@ impl Recovery {
         let ne = self.forces.len();
         moment.iter_mut().for_each(|v| *v = 0.0);
         shear.iter_mut().for_each(|v| *v = 0.0);
-        for (e, f) in self.forces.iter().enumerate() {
-            let wl = if e == 0 { 1.0 } else { 0.5 };
-            let wr = if e == ne - 1 { 1.0 } else { 0.5 };
-            moment[e] += wl * f[1];
-            moment[e + 1] -= wr * f[3];
-            shear[e] -= wl * f[0];
-            shear[e + 1] += wr * f[2];
+        // end elements give their node their whole end value, interior nodes take the mean
+        let (first, last) = (&self.forces[0], &self.forces[ne - 1]);
+        let (wl, wr) = (1.0, if ne == 1 { 1.0 } else { 0.5 });
+        moment[0] += wl * first[1];
+        moment[1] -= wr * first[3];
+        shear[0] -= wl * first[0];
+        shear[1] += wr * first[2];
+        for e in 1..ne.saturating_sub(1) {
+            let f = &self.forces[e];
+            moment[e] += 0.5 * f[1];
+            moment[e + 1] -= 0.5 * f[3];
+            shear[e] -= 0.5 * f[0];
+            shear[e + 1] += 0.5 * f[2];
         }
+        if ne > 1 {
+            moment[ne - 1] += 0.5 * last[1];
+            moment[ne] -= last[3];
+            shear[ne - 1] -= 0.5 * last[0];
+            shear[ne] += last[2];
+        }
+    }
+}
+
+/// `x[j..j + 4]` as an array.
+#[inline(always)]
+fn four(x: &[f64], j: usize) -> [f64; 4] {
+    let s = &x[j..j + 4];
+    [s[0], s[1], s[2], s[3]]
+}
+
+/// An Euler–Bernoulli element's end forces Kₑ(u + βu̇) + Mₑü + (Cₑ + αMₑ)u̇ with its constants
+/// prepared once (EI/h, the h-multiples of the consistent pattern): the operations of
+/// `EulerBernoulli::end_forces_inv` and `inertia_forces`, in their order, so the same bits,
+/// without a division or the element dispatch per step.
+#[derive(Debug, Clone, Copy)]
+struct EbForces {
+    inv_h: f64,
+    /// EI/h
+    k: f64,
+    h: f64,
+    /// 22h, 13h, 4h, 3h
+    h22: f64,
+    h13: f64,
+    h4: f64,
+    h3: f64,
+    /// the consistent scales of Mₑ and Cₑ + αMₑ
+    s: [f64; 2],
+}
+
+impl EbForces {
+    fn new(el: &crate::fe::element::EulerBernoulli, inertia: &crate::fe::element::Inertia) -> Self {
+        let h = el.h;
+        EbForces {
+            inv_h: 1.0 / h,
+            k: el.section.ei / h,
+            h,
+            h22: 22.0 * h,
+            h13: 13.0 * h,
+            h4: 4.0 * h,
+            h3: 3.0 * h,
+            s: inertia.scales,
+        }
+    }
+
+    #[inline(always)]
+    fn dynamic(&self, u: &[f64; 4], v: &[f64; 4], a: &[f64; 4], beta: f64) -> [f64; 4] {
+        // written out: `[_; 4]::map` is not inlined here
+        let ub = [
+            u[0] + beta * v[0],
+            u[1] + beta * v[1],
+            u[2] + beta * v[2],
+            u[3] + beta * v[3],
+        ];
+        // deformation form (euler_bernoulli.rs `deformation`)
+        let psi = (ub[2] - ub[0]) * self.inv_h;
+        let (p0, p1) = (ub[1] - psi, ub[3] - psi);
+        let m0 = self.k * (4.0 * p0 + 2.0 * p1);
+        let m1 = self.k * (2.0 * p0 + 4.0 * p1);
+        let sv = (m0 + m1) * self.inv_h;
+        // the consistent pattern applied to s₀a + s₁v (`consistent_pattern`)
+        let [s0, s1] = self.s;
+        let g = [
+            s0 * a[0] + s1 * v[0],
+            s0 * a[1] + s1 * v[1],
+            s0 * a[2] + s1 * v[2],
+            s0 * a[3] + s1 * v[3],
+        ];
+        let (h, h22, h13, h4, h3) = (self.h, self.h22, self.h13, self.h4, self.h3);
+        let i0 = 156.0 * g[0] + h22 * g[1] + 54.0 * g[2] - h13 * g[3];
+        let i1 = h * (22.0 * g[0] + h4 * g[1] + 13.0 * g[2] - h3 * g[3]);
+        let i2 = 54.0 * g[0] + h13 * g[1] + 156.0 * g[2] - h22 * g[3];
+        let i3 = h * (-13.0 * g[0] - h3 * g[1] - 22.0 * g[2] + h4 * g[3]);
+        [sv + i0, m0 + i1, -sv + i2, m1 + i3]
     }
 }
 

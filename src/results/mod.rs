@@ -7,4 +7,5 @@ pub mod recorder;
 pub mod response;
 pub mod ride;
 pub mod run_result;
+pub mod running;
 pub mod weighting;

@@ -7,9 +7,8 @@
 use crate::model::run_params::RunParams;
 use crate::model::run_params::{AccelerationCutoff, ContactModel};
 use crate::model::traffic::Traffic;
-use crate::results::run_result::{
-    AccelerationFilter, AirborneInterval, ContactLoss, Extremes, RunResult,
-};
+use crate::results::run_result::{AccelerationFilter, AirborneInterval, ContactLoss, RunResult};
+use crate::results::running::{abs_max_first, all_finite, Running, RunningAbs};
 
 /// One probe's reading at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -45,6 +44,11 @@ pub struct Recorder {
     snapshot_every: usize,
     /// keep the raw ẅ rows for a cut-off (`RunResult::acceleration_series`)
     keep_acceleration: bool,
+    /// the envelopes while the run goes on, moved into the result by `finish`
+    deflection: Running,
+    moment: Running,
+    shear: Running,
+    acceleration: RunningAbs,
     /// the probes' readings of the instant, filled by the loop before `record`
     pub probes: Vec<ProbeSample>,
     /// deflection, moment and shear at the envelope points, filled by the loop before `record`
@@ -100,15 +104,16 @@ impl Recorder {
             comfort_points: vehicle.comfort_points.clone(),
             contact_force: series(vehicle.axles.len()),
             nodes: points.to_vec(),
-            max_abs_deflection: vec![0.0; points.len()],
-            t_deflection: vec![0.0; points.len()],
-            max_abs_moment: vec![0.0; points.len()],
-            t_moment: vec![0.0; points.len()],
-            deflection_range: vec![Extremes::default(); points.len()],
-            moment_range: vec![Extremes::default(); points.len()],
-            shear_range: vec![Extremes::default(); points.len()],
-            max_abs_acceleration: vec![0.0; points.len()],
-            t_acceleration: vec![0.0; points.len()],
+            // the envelopes are kept in `Running` buffers and moved here by `finish`
+            max_abs_deflection: Vec::new(),
+            t_deflection: Vec::new(),
+            max_abs_moment: Vec::new(),
+            t_moment: Vec::new(),
+            deflection_range: Vec::new(),
+            moment_range: Vec::new(),
+            shear_range: Vec::new(),
+            max_abs_acceleration: Vec::new(),
+            t_acceleration: Vec::new(),
             acceleration_filter: AccelerationFilter::Unfiltered,
             probe_max_abs_acceleration: vec![0.0; np],
             probe_t_acceleration: vec![0.0; np],
@@ -141,6 +146,10 @@ impl Recorder {
             histories: params.histories,
             snapshot_every: params.snapshot_every,
             keep_acceleration: kept > 0,
+            deflection: Running::new(points.len()),
+            moment: Running::new(points.len()),
+            shear: Running::new(points.len()),
+            acceleration: RunningAbs::new(points.len()),
             probes: vec![ProbeSample::default(); np],
             field_w: vec![0.0; points.len()],
             field_m: vec![0.0; points.len()],
@@ -261,7 +270,15 @@ impl Recorder {
         self.res.energy.push(e);
     }
 
-    pub fn finish(self) -> RunResult {
+    pub fn finish(mut self) -> RunResult {
+        let res = &mut self.res;
+        res.deflection_range = self.deflection.extremes();
+        res.moment_range = self.moment.extremes();
+        res.shear_range = self.shear.extremes();
+        (res.max_abs_deflection, res.t_deflection) = self.deflection.abs_peaks();
+        (res.max_abs_moment, res.t_moment) = self.moment.abs_peaks();
+        (res.max_abs_acceleration, res.t_acceleration) =
+            (self.acceleration.max, self.acceleration.t);
         self.res
     }
 
@@ -269,41 +286,24 @@ impl Recorder {
     /// and, when `snapshot`, the kept fields.
     fn record_fields(&mut self, t: f64, snapshot: bool) -> std::result::Result<(), usize> {
         let (w, m, v, a) = (&self.field_w, &self.field_m, &self.field_v, &self.field_a);
+        if !all_finite(w, m, v) {
+            let bad = |x: &f64| !x.is_finite();
+            return Err((0..w.len())
+                .find(|&i| bad(&w[i]) || bad(&m[i]) || bad(&v[i]))
+                .expect("a non-finite value"));
+        }
         let res = &mut self.res;
         if self.keep_acceleration {
             res.acceleration_series.extend_from_slice(a);
         }
-        let (mut ymax, mut yx, mut mmax, mut mx) = (0.0f64, 0.0, 0.0f64, 0.0);
-        for i in 0..w.len() {
-            let (wa, ma) = (w[i].abs(), m[i].abs());
-            if !(wa.is_finite() && ma.is_finite() && v[i].is_finite()) {
-                return Err(i);
-            }
-            res.deflection_range[i].add(t, w[i]);
-            res.moment_range[i].add(t, m[i]);
-            res.shear_range[i].add(t, v[i]);
-            let aa = a[i].abs();
-            if aa > res.max_abs_acceleration[i] {
-                res.max_abs_acceleration[i] = aa;
-                res.t_acceleration[i] = t;
-            }
-            if wa > res.max_abs_deflection[i] {
-                res.max_abs_deflection[i] = wa;
-                res.t_deflection[i] = t;
-            }
-            if ma > res.max_abs_moment[i] {
-                res.max_abs_moment[i] = ma;
-                res.t_moment[i] = t;
-            }
-            if wa > ymax {
-                (ymax, yx) = (wa, res.nodes[i]);
-            }
-            if ma > mmax {
-                (mmax, mx) = (ma, res.nodes[i]);
-            }
-        }
-        res.deflection_max_x.push((ymax, yx));
-        res.moment_max_x.push((mmax, mx));
+        self.deflection.add(t, w);
+        self.moment.add(t, m);
+        self.shear.add(t, v);
+        self.acceleration.add(t, a);
+        let at = |p: Option<(f64, usize)>| p.map_or((0.0, 0.0), |(v, i)| (v, res.nodes[i]));
+        let (dx, mx) = (at(abs_max_first(w)), at(abs_max_first(m)));
+        res.deflection_max_x.push(dx);
+        res.moment_max_x.push(mx);
         if snapshot {
             let k = res.snapshot_times.len();
             res.snapshot_times.push(t);
