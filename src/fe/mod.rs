@@ -1,6 +1,7 @@
 //! The finite-element bridge: Hermite element, assembly, factorisation, modes, statics, Newmark and the coupled time loop.
 
 pub mod assembly;
+pub mod band_rows;
 pub mod banded;
 pub mod contact;
 pub mod coupled;

@@ -5,6 +5,7 @@
 
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
+use crate::fe::band_rows::BandRows;
 use crate::fe::cutoff;
 use crate::fe::factor::{factor_bridge, SpdFactor};
 use crate::fe::newmark::Newmark;
@@ -47,6 +48,8 @@ pub struct PreparedBridge<'a> {
     /// the bridge's lowest frequencies the deck-acceleration cut-off of `params` needs (Hz,
     /// `fe::cutoff`), solved once here rather than at every run
     lowest_hz: Vec<f64>,
+    /// the rows of the pattern as the Newmark right-hand side multiplies them
+    pub rows: BandRows,
 }
 
 impl<'a> PreparedBridge<'a> {
@@ -88,6 +91,7 @@ impl<'a> PreparedBridge<'a> {
             refine_setting: params.refine,
             lines: OnceLock::new(),
             lowest_hz,
+            rows: BandRows::new(sys),
         })
     }
 

@@ -266,13 +266,12 @@ impl<'a> Stepper<'a> {
                 for i in 0..n {
                     self.tmp[i] = self.ydds[i] + r * self.yds[i];
                 }
-                sys.matvec(&sys.m, &self.tmp, &mut self.rb);
+                self.prep.rows.matvec(sys, &sys.m, &self.tmp, &mut self.rb);
             }
-            None => sys.matvec2(
-                &sys.m,
-                &self.ydds[..n],
-                &sys.c,
-                &self.yds[..n],
+            None => self.prep.rows.matvec2(
+                sys,
+                (&sys.m, &self.ydds[..n]),
+                (&sys.c, &self.yds[..n]),
                 &mut self.rb,
             ),
         }
