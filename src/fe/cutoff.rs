@@ -8,6 +8,7 @@ use crate::fe::assembly::BridgeSystem;
 use crate::fe::modes::{solve, ModeParams};
 use crate::model::mesh::Mesh;
 use crate::model::run_params::AccelerationCutoff;
+use std::sync::Mutex;
 
 /// The case key the cut-off comes from (errors name it).
 pub const KEY: &str = "run.acceleration_cutoff_hz";
@@ -15,13 +16,53 @@ pub const KEY: &str = "run.acceleration_cutoff_hz";
 pub const EN1991_2_FLOOR_HZ: f64 = 30.0;
 
 /// The lowest `count` natural frequencies of the bridge, Hz (fewer when it has fewer DOFs).
+/// The last bridge's are kept (a case is checked when it is read and again when its bridge
+/// is prepared: one eigensolution, not two); the key is the whole pattern, K, M and the
+/// node coordinates, compared exactly.
 pub fn frequencies(mesh: &Mesh, sys: &BridgeSystem, count: usize) -> Result<Vec<f64>> {
+    static LAST: Mutex<Option<(Key, Vec<f64>)>> = Mutex::new(None);
+    let count = count.min(sys.size()).max(1);
+    let key = Key::of(mesh, sys, count);
+    if let Some((k, hz)) = LAST.lock().ok().as_deref().and_then(Option::as_ref) {
+        if *k == key {
+            return Ok(hz.clone());
+        }
+    }
     let params = ModeParams {
-        count: count.min(sys.size()).max(1),
+        count,
         ..Default::default()
     };
     let m = solve(sys, mesh, &params)?;
-    Ok((0..m.omega2.len()).map(|k| m.frequency_hz(k)).collect())
+    let hz: Vec<f64> = (0..m.omega2.len()).map(|k| m.frequency_hz(k)).collect();
+    if let Ok(mut last) = LAST.lock() {
+        *last = Some((key, hz.clone()));
+    }
+    Ok(hz)
+}
+
+/// What the frequencies depend on, bit for bit.
+#[derive(Debug, PartialEq)]
+struct Key {
+    count: usize,
+    nodes: Vec<u64>,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    k: Vec<u64>,
+    m: Vec<u64>,
+}
+
+impl Key {
+    fn of(mesh: &Mesh, sys: &BridgeSystem, count: usize) -> Key {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect();
+        Key {
+            count,
+            nodes: bits(&mesh.nodes),
+            col_ptr: sys.col_ptr.clone(),
+            row_idx: sys.row_idx.clone(),
+            k: bits(&sys.k),
+            m: bits(&sys.m),
+        }
+    }
 }
 
 /// How many of the lowest frequencies `cutoff` needs: f1 for a number, f1–f3 for the rule.
@@ -81,6 +122,30 @@ pub fn resolve_on(cutoff: AccelerationCutoff, lowest_hz: &[f64]) -> Result<Optio
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The kept frequencies serve only the same bridge: a stiffer or a longer one gets its own
+    /// (simply supported: f ∝ √EI / L², to the FE's discretisation error).
+    #[test]
+    fn kept_frequencies_serve_only_the_same_bridge() {
+        use crate::model::mesh::Section;
+        use crate::model::support::Support;
+        let at = |ei: f64, l: f64| {
+            let section = Section {
+                ei,
+                mass: 1000.0,
+                damping: 0.0,
+                beam: Default::default(),
+            };
+            let mesh = Mesh::uniform(&[l], &[Support::Pinned, Support::Pinned], section, 20);
+            let sys = BridgeSystem::assemble(&mesh);
+            frequencies(&mesh, &sys, 2).unwrap()[0]
+        };
+        let f = at(1.0e9, 20.0);
+        assert_eq!(at(1.0e9, 20.0).to_bits(), f.to_bits());
+        assert!((at(4.0e9, 20.0) / f - 2.0).abs() < 1e-9);
+        assert!((at(1.0e9, 10.0) / f - 4.0).abs() < 1e-6);
+        assert_eq!(at(1.0e9, 20.0).to_bits(), f.to_bits());
+    }
 
     #[test]
     fn the_en1991_2_rule_takes_the_greatest_of_its_three_terms() {
