@@ -15,15 +15,33 @@ const POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
+/// "00" … "99": two decimal digits a division.
+const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+2021222324252627282930313233343536373839\
+4041424344454647484950515253545556575859\
+6061626364656667686970717273747576777879\
+8081828384858687888990919293949596979899";
+
 /// The digits of integer `m` into `out`, `width` of them with leading zeros.
 fn digits(out: &mut Vec<u8>, mut m: u64, width: usize) {
     let mut buf = [b'0'; 20];
     let mut i = buf.len();
-    while m > 0 || buf.len() - i < width {
-        i -= 1;
-        buf[i] = b'0' + (m % 10) as u8;
-        m /= 10;
+    while m >= 100 {
+        let r = (m % 100) as usize * 2;
+        m /= 100;
+        i -= 2;
+        buf[i..i + 2].copy_from_slice(&PAIRS[r..r + 2]);
     }
+    if m >= 10 {
+        let r = m as usize * 2;
+        i -= 2;
+        buf[i..i + 2].copy_from_slice(&PAIRS[r..r + 2]);
+    } else if m > 0 {
+        i -= 1;
+        buf[i] = b'0' + m as u8;
+    }
+    // the leading zeros are already in `buf`
+    i = i.min(buf.len() - width);
     out.extend_from_slice(&buf[i..]);
 }
 
