@@ -7,6 +7,7 @@ pub mod contact;
 pub mod coupled;
 pub mod coupling;
 pub mod cutoff;
+pub mod eb_end_forces;
 pub mod element;
 pub mod factor;
 pub mod factor_error;

@@ -10,6 +10,7 @@
 //! pinned or free end the nodal equation makes f_θ the applied moment, zero, to round-off.
 
 use crate::fe::assembly::BridgeSystem;
+use crate::fe::eb_end_forces::{four, EbForces, Pair};
 use crate::fe::element::Element;
 use crate::model::mesh::Mesh;
 
@@ -40,6 +41,9 @@ struct ElementData {
 #[derive(Debug, Clone)]
 pub struct Recovery {
     elements: Vec<ElementData>,
+    /// the order of evaluation: neighbouring Euler–Bernoulli elements on contiguous DOFs in
+    /// pairs (`eb_end_forces::Pair`), the others one by one
+    plan: Vec<Chunk>,
     beta: f64,
     /// end forces of the current instant, scratch
     forces: Vec<[f64; 4]>,
@@ -48,7 +52,7 @@ pub struct Recovery {
 impl Recovery {
     pub fn new(mesh: &Mesh, sys: &BridgeSystem) -> Recovery {
         let pad = sys.size();
-        let elements = (0..mesh.element_count())
+        let elements: Vec<ElementData> = (0..mesh.element_count())
             .map(|e| {
                 let (element, s) = (Element::of(mesh, e), mesh.sections[e]);
                 let inertia = element.inertia(s.damping, sys.rayleigh_alpha);
@@ -69,6 +73,7 @@ impl Recovery {
             })
             .collect();
         Recovery {
+            plan: plan(&elements),
             elements,
             beta: sys.rayleigh_beta,
             forces: vec![[0.0; 4]; mesh.element_count()],
@@ -88,29 +93,16 @@ impl Recovery {
     ) {
         match rates {
             Some((yd, ydd)) => {
-                for (el, f) in self.elements.iter().zip(self.forces.iter_mut()) {
-                    let (u, v, a) = match el.first {
-                        // one bounds check per vector instead of four
-                        Some(j) => (four(y, j), four(yd, j), four(ydd, j)),
-                        None => {
-                            let d = el.dofs;
-                            (
-                                [y[d[0]], y[d[1]], y[d[2]], y[d[3]]],
-                                [yd[d[0]], yd[d[1]], yd[d[2]], yd[d[3]]],
-                                [ydd[d[0]], ydd[d[1]], ydd[d[2]], ydd[d[3]]],
-                            )
+                for c in &self.plan {
+                    match *c {
+                        Chunk::Pair { e, j, ref lanes } => {
+                            let [f0, f1] = lanes.at(y, yd, ydd, j, self.beta);
+                            (self.forces[e], self.forces[e + 1]) = (f0, f1);
                         }
-                    };
-                    *f = match &el.eb {
-                        Some(eb) => eb.dynamic(&u, &v, &a, self.beta),
-                        None => {
-                            // Kₑu + β Kₑu̇ in one deformation-form evaluation
-                            let ub = [0, 1, 2, 3].map(|k| u[k] + self.beta * v[k]);
-                            let inertia = el.element.inertia_forces(&el.inertia, &a, &v);
-                            let k = el.element.end_forces_inv(&ub, el.inv_h);
-                            [0, 1, 2, 3].map(|i| k[i] + inertia[i])
+                        Chunk::One(e) => {
+                            self.forces[e] = self.elements[e].dynamic(y, yd, ydd, self.beta)
                         }
-                    };
+                    }
                 }
             }
             None => {
@@ -153,76 +145,69 @@ impl Recovery {
     }
 }
 
-/// `x[j..j + 4]` as an array.
-#[inline(always)]
-fn four(x: &[f64], j: usize) -> [f64; 4] {
-    let s = &x[j..j + 4];
-    [s[0], s[1], s[2], s[3]]
+/// A step of `Recovery::nodal`'s evaluation.
+#[derive(Debug, Clone)]
+enum Chunk {
+    /// elements e and e + 1, on DOFs j … j + 5
+    Pair {
+        e: usize,
+        j: usize,
+        lanes: Pair,
+    },
+    One(usize),
 }
 
-/// An Euler–Bernoulli element's end forces Kₑ(u + βu̇) + Mₑü + (Cₑ + αMₑ)u̇ with its constants
-/// prepared once (EI/h, the h-multiples of the consistent pattern): the operations of
-/// `EulerBernoulli::end_forces_inv` and `inertia_forces`, in their order, so the same bits,
-/// without a division or the element dispatch per step.
-#[derive(Debug, Clone, Copy)]
-struct EbForces {
-    inv_h: f64,
-    /// EI/h
-    k: f64,
-    h: f64,
-    /// 22h, 13h, 4h, 3h
-    h22: f64,
-    h13: f64,
-    h4: f64,
-    h3: f64,
-    /// the consistent scales of Mₑ and Cₑ + αMₑ
-    s: [f64; 2],
-}
-
-impl EbForces {
-    fn new(el: &crate::fe::element::EulerBernoulli, inertia: &crate::fe::element::Inertia) -> Self {
-        let h = el.h;
-        EbForces {
-            inv_h: 1.0 / h,
-            k: el.section.ei / h,
-            h,
-            h22: 22.0 * h,
-            h13: 13.0 * h,
-            h4: 4.0 * h,
-            h3: 3.0 * h,
-            s: inertia.scales,
+/// Pairs of neighbouring Euler–Bernoulli elements on contiguous DOFs, in element order.
+fn plan(elements: &[ElementData]) -> Vec<Chunk> {
+    let mut out = Vec::new();
+    let mut e = 0;
+    while e < elements.len() {
+        let (a, b) = (&elements[e], elements.get(e + 1));
+        if let (Some(ea), Some(ja), Some(b)) = (a.eb, a.first, b) {
+            if let (Some(eb), Some(jb)) = (b.eb, b.first) {
+                if jb == ja + 2 {
+                    out.push(Chunk::Pair {
+                        e,
+                        j: ja,
+                        lanes: Pair::of(&ea, &eb),
+                    });
+                    e += 2;
+                    continue;
+                }
+            }
         }
+        out.push(Chunk::One(e));
+        e += 1;
     }
+    out
+}
 
-    #[inline(always)]
-    fn dynamic(&self, u: &[f64; 4], v: &[f64; 4], a: &[f64; 4], beta: f64) -> [f64; 4] {
-        // written out: `[_; 4]::map` is not inlined here
-        let ub = [
-            u[0] + beta * v[0],
-            u[1] + beta * v[1],
-            u[2] + beta * v[2],
-            u[3] + beta * v[3],
-        ];
-        // deformation form (euler_bernoulli.rs `deformation`)
-        let psi = (ub[2] - ub[0]) * self.inv_h;
-        let (p0, p1) = (ub[1] - psi, ub[3] - psi);
-        let m0 = self.k * (4.0 * p0 + 2.0 * p1);
-        let m1 = self.k * (2.0 * p0 + 4.0 * p1);
-        let sv = (m0 + m1) * self.inv_h;
-        // the consistent pattern applied to s₀a + s₁v (`consistent_pattern`)
-        let [s0, s1] = self.s;
-        let g = [
-            s0 * a[0] + s1 * v[0],
-            s0 * a[1] + s1 * v[1],
-            s0 * a[2] + s1 * v[2],
-            s0 * a[3] + s1 * v[3],
-        ];
-        let (h, h22, h13, h4, h3) = (self.h, self.h22, self.h13, self.h4, self.h3);
-        let i0 = 156.0 * g[0] + h22 * g[1] + 54.0 * g[2] - h13 * g[3];
-        let i1 = h * (22.0 * g[0] + h4 * g[1] + 13.0 * g[2] - h3 * g[3]);
-        let i2 = 54.0 * g[0] + h13 * g[1] + 156.0 * g[2] - h22 * g[3];
-        let i3 = h * (-13.0 * g[0] - h3 * g[1] - 22.0 * g[2] + h4 * g[3]);
-        [sv + i0, m0 + i1, -sv + i2, m1 + i3]
+impl ElementData {
+    /// This element's end forces under the state (y, ẏ, ÿ).
+    #[inline]
+    fn dynamic(&self, y: &[f64], yd: &[f64], ydd: &[f64], beta: f64) -> [f64; 4] {
+        let (u, v, a) = match self.first {
+            // one bounds check per vector instead of four
+            Some(j) => (four(y, j), four(yd, j), four(ydd, j)),
+            None => {
+                let d = self.dofs;
+                (
+                    [y[d[0]], y[d[1]], y[d[2]], y[d[3]]],
+                    [yd[d[0]], yd[d[1]], yd[d[2]], yd[d[3]]],
+                    [ydd[d[0]], ydd[d[1]], ydd[d[2]], ydd[d[3]]],
+                )
+            }
+        };
+        match &self.eb {
+            Some(eb) => eb.dynamic(&u, &v, &a, beta),
+            None => {
+                // Kₑu + β Kₑu̇ in one deformation-form evaluation
+                let ub = [0, 1, 2, 3].map(|k| u[k] + beta * v[k]);
+                let inertia = self.element.inertia_forces(&self.inertia, &a, &v);
+                let k = self.element.end_forces_inv(&ub, self.inv_h);
+                [0, 1, 2, 3].map(|i| k[i] + inertia[i])
+            }
+        }
     }
 }
 
