@@ -13,9 +13,11 @@ impl Args {
     pub fn run(self) -> Result<()> {
         let dir = self.dir;
         let figs = vbi::figures::load(&dir.join("figures"))?;
-        for f in &figs {
-            f.draw(&dir)?;
-        }
+        // each figure is its own files, each written atomically (`output::write_atomic`)
+        use rayon::prelude::*;
+        figs.par_iter()
+            .map(|f| f.draw(&dir))
+            .collect::<Result<Vec<_>>>()?;
         say!("redrew {} figures in {}", figs.len(), dir.display());
         Ok(())
     }
