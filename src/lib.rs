@@ -49,7 +49,9 @@ pub use results::comfort::ComfortParams;
 pub use results::run_result::RunResult;
 pub use results::weighting::Weighting;
 pub use studies::run::Prepared;
-pub use studies::sweep::{evaluate, sweep, Critical, RangeEnd, SweepParams, SweepResult};
+pub use studies::sweep::{
+    evaluate, sweep, sweep_keeping, Critical, Keep, KeptRuns, RangeEnd, SweepParams, SweepResult,
+};
 
 pub use fe::{modes, quasi_static, statics};
 pub use input::{diagnostics, mesh_file};
@@ -59,7 +61,7 @@ pub use report::{convergence_files, tables};
 
 /// The seed's figures: their data (`Figure`), drawing, CSV files and the specs of a sweep's set.
 pub mod figures {
-    pub use crate::report::figure_specs::sweep_figures;
+    pub use crate::report::figure_specs::{sweep_figures, sweep_figures_reusing};
     pub use crate::report::figures::*;
 }
 

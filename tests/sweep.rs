@@ -187,3 +187,40 @@ fn the_figures_mark_critical_speeds_and_true_peaks() {
     assert_eq!(mark.1, vec![r.deflection.speed_kmh; 2]);
     assert_eq!(mark.2[1], r.deflection.at.deflection.value);
 }
+
+/// The history figures at grid speeds reuse the grid runs (issue 17): a sweep that keeps them
+/// gives the same rows as one that does not, and the figures drawn from the kept runs are those
+/// of runs made again; a history speed off the grid is still run.
+#[test]
+fn the_history_figures_reuse_the_grid_runs() {
+    let sc = seed();
+    // grid 60, 66, …, 90; a wide tolerance keeps the refinement short
+    let p = SweepParams {
+        from_kmh: 60.0,
+        to_kmh: 90.0,
+        step_kmh: 6.0,
+        tolerance_kmh: 2.0,
+    };
+    // 66 and 78 km/h are grid speeds, 70 km/h is not
+    let history = [66.0, 70.0, 78.0];
+    let keep = vbi::figures::keep_for_figures(&sc, &p, Some(&history));
+    let (kept_sweep, kept) = vbi::sweep_keeping(&sc, Method::Fe, &p, &keep, &|| {}).unwrap();
+    assert_eq!(kept.0.iter().map(|k| k.0).collect::<Vec<_>>(), [66.0, 78.0]);
+    let plain = sweep(&sc, Method::Fe, &p, &|| {}).unwrap();
+    assert_eq!(kept_sweep.points, plain.points);
+    assert_eq!(kept_sweep.refinements, plain.refinements);
+    assert_eq!(kept_sweep.runs, plain.runs);
+    let speeds = vbi::figures::figure_speeds(&plain, Some(&history));
+    let (figs, runs) =
+        vbi::figures::sweep_figures_reusing(&sc, Method::Fe, &kept_sweep, &speeds, kept).unwrap();
+    // run here: 70 km/h, the SQC, the two critical speeds' and the non-critical waterfalls
+    let apart = (speeds.critical_moment - speeds.critical_deflection).abs() > 0.05;
+    assert_eq!((runs.runs, runs.reused), (4 + apart as usize, 2));
+    let again = vbi::figures::sweep_figures(&sc, Method::Fe, &plain, &speeds).unwrap();
+    assert_eq!(figs.len(), again.len());
+    let dir = std::path::Path::new("figures");
+    assert!(
+        vbi::figures::data_files(dir, &figs) == vbi::figures::data_files(dir, &again),
+        "the figure data of kept and re-run history runs differ"
+    );
+}

@@ -76,22 +76,31 @@ impl Args {
         } else {
             indicatif::ProgressBar::hidden()
         };
-        let res = vbi::sweep(&sc, method, &params, &|| bar.inc(1))?;
+        // the figures' history runs are grid runs, kept whole instead of run again
+        let keep = if no_plots {
+            vbi::Keep::none()
+        } else {
+            vbi::figures::keep_for_figures(&sc, &params, history.as_deref())
+        };
+        let (res, kept) = vbi::sweep_keeping(&sc, method, &params, &keep, &|| bar.inc(1))?;
         bar.finish_and_clear();
         output::write_all_atomic(&output::sweep_files(dir.path(), &method.name(), &res))?;
         let speeds = vbi::figures::figure_speeds(&res, history.as_deref());
-        let figures = if no_plots {
-            vec![]
+        let (figures, fig_runs) = if no_plots {
+            (vec![], (0, 0))
         } else {
-            let figs = vbi::figures::sweep_figures(&sc, method, &res, &speeds)?;
+            let (figs, runs) =
+                vbi::figures::sweep_figures_reusing(&sc, method, &res, &speeds, kept)?;
             output::write_all_atomic(&vbi::figures::data_files(
                 &dir.path().join("figures"),
                 &figs,
             ))?;
             use rayon::prelude::*;
-            figs.par_iter()
+            let drawn = figs
+                .par_iter()
                 .map(|f| f.draw(dir.path()))
-                .collect::<Result<Vec<_>>>()?
+                .collect::<Result<Vec<_>>>()?;
+            (drawn, (runs.runs, runs.reused))
         };
         dir.commit()?;
         let (d, m) = (res.deflection, res.moment);
@@ -126,8 +135,9 @@ impl Args {
                     .collect::<Vec<_>>()
                     .join(", ")
             };
+            let (more, reused) = fig_runs;
             println!(
-                "figures: histories at {} km/h, waterfalls at {} km/h (deflection), {} km/h (moment) and {} km/h",
+                "figures: histories at {} km/h, waterfalls at {} km/h (deflection), {} km/h (moment) and {} km/h; {more} more runs, {reused} reused from the grid",
                 list(&speeds.history),
                 speeds.critical_deflection,
                 speeds.critical_moment,

@@ -7,7 +7,8 @@ use crate::model::scenario::{Method, Scenario};
 use crate::report::figures::Figure;
 use crate::results::response::Maxima;
 use crate::results::run_result::RunResult;
-use crate::studies::figure_runs::{figure_runs, FigureRuns, FigureSpeeds};
+use crate::studies::figure_runs::{figure_runs, figure_runs_reusing, FigureRuns, FigureSpeeds};
+use crate::studies::kept_runs::KeptRuns;
 use crate::studies::sweep::{Critical, SweepResult};
 
 /// (label, x, y) per series.
@@ -403,4 +404,17 @@ pub fn sweep_figures(
 ) -> Result<Vec<Figure>> {
     let runs = figure_runs(sc, method, speeds)?;
     Ok(build(&sc.bridge.mesh, sweep, speeds, &runs))
+}
+
+/// [`sweep_figures`] with the history runs the sweep kept (`figure_runs::keep_for_figures`);
+/// also the figure runs, for their counts.
+pub fn sweep_figures_reusing(
+    sc: &Scenario,
+    method: Method,
+    sweep: &SweepResult,
+    speeds: &FigureSpeeds,
+    kept: KeptRuns,
+) -> Result<(Vec<Figure>, FigureRuns)> {
+    let runs = figure_runs_reusing(sc, method, speeds, kept)?;
+    Ok((build(&sc.bridge.mesh, sweep, speeds, &runs), runs))
 }

@@ -8,7 +8,8 @@ use crate::report::plot_waterfall::Waterfall;
 use std::path::{Path, PathBuf};
 
 pub use crate::studies::figure_runs::{
-    check_history_speeds, figure_speeds, FigureSpeeds, HISTORY_SPEEDS, NON_CRITICAL_KMH,
+    check_history_speeds, figure_speeds, keep_for_figures, FigureSpeeds, HISTORY_SPEEDS,
+    NON_CRITICAL_KMH,
 };
 
 /// A waterfall's data: x, the times of the curves, and the field at every x per time.

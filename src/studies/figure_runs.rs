@@ -3,10 +3,13 @@
 //! the half-car (§5), and waterfalls at the critical speeds and away from them.
 
 use crate::error::{Result, VbiError};
+use crate::model::mesh::Mesh;
+use crate::model::run_params::RunParams;
 use crate::model::scenario::{Method, Scenario};
 use crate::model::vehicle::{QuarterCar, Vehicle};
 use crate::results::run_result::RunResult;
-use crate::studies::sweep::SweepResult;
+use crate::studies::kept_runs::{Keep, KeptRuns};
+use crate::studies::sweep::{SweepParams, SweepResult};
 use rayon::prelude::*;
 
 /// The three speeds of the seed's time-history figures, km/h (used when the range covers them).
@@ -44,16 +47,12 @@ fn tenth(v: f64) -> f64 {
     (v * 10.0).round() / 10.0
 }
 
-/// The figures' speeds: `history` if given; else the seed's 56, 72 and 88 km/h (and 64 km/h for
-/// the non-critical waterfalls) when the range covers them, otherwise the range's quarter points
-/// (and, for the non-critical waterfalls, the one farthest from the critical speed).
-pub fn figure_speeds(sweep: &SweepResult, history: Option<&[f64]>) -> FigureSpeeds {
-    let (from, to) = (sweep.from_kmh(), sweep.to_kmh());
+/// The history speeds of a range `from..=to` (km/h): `history` if given, else the seed's when
+/// the range covers them, else the range's quarter points; and whether they are the seed's.
+fn history_speeds(from: f64, to: f64, history: Option<&[f64]>) -> (Vec<f64>, bool) {
     let inside = |v: f64| (from..=to).contains(&v);
-    let crit_d = tenth(sweep.deflection.speed_kmh);
-    let crit_m = tenth(sweep.moment.speed_kmh);
     let seed = history.is_none() && HISTORY_SPEEDS.iter().all(|&v| inside(v));
-    let history: Vec<f64> = match history {
+    let speeds = match history {
         Some(h) if !h.is_empty() => h.to_vec(),
         _ if seed => HISTORY_SPEEDS.to_vec(),
         _ => [0.25, 0.5, 0.75]
@@ -61,7 +60,18 @@ pub fn figure_speeds(sweep: &SweepResult, history: Option<&[f64]>) -> FigureSpee
             .map(|f| tenth(from + f * (to - from)))
             .collect(),
     };
-    let non_critical = if seed && inside(NON_CRITICAL_KMH) {
+    (speeds, seed)
+}
+
+/// The figures' speeds: `history` if given; else the seed's 56, 72 and 88 km/h (and 64 km/h for
+/// the non-critical waterfalls) when the range covers them, otherwise the range's quarter points
+/// (and, for the non-critical waterfalls, the one farthest from the critical speed).
+pub fn figure_speeds(sweep: &SweepResult, history: Option<&[f64]>) -> FigureSpeeds {
+    let (from, to) = (sweep.from_kmh(), sweep.to_kmh());
+    let crit_d = tenth(sweep.deflection.speed_kmh);
+    let crit_m = tenth(sweep.moment.speed_kmh);
+    let (history, seed) = history_speeds(from, to, history);
+    let non_critical = if seed && (from..=to).contains(&NON_CRITICAL_KMH) {
         NON_CRITICAL_KMH
     } else {
         history
@@ -79,6 +89,26 @@ pub fn figure_speeds(sweep: &SweepResult, history: Option<&[f64]>) -> FigureSpee
     }
 }
 
+/// What a figure run records: the histories, probed at midspan, with about
+/// [`WATERFALL_CURVES`] snapshots if `snapshots` (`p.speed` set first).
+fn record(p: &mut RunParams, mesh: &Mesh, snapshots: bool) {
+    p.probes = vec![0.5 * (mesh.start() + mesh.end())];
+    p.histories = true;
+    if snapshots {
+        let steps = ((mesh.length() + 3.0) / p.speed / p.dt) as usize;
+        p.snapshot_every = (steps / WATERFALL_CURVES).max(1);
+    }
+}
+
+/// The grid runs a sweep of `sc` over `params` keeps for the figures (`sweep_keeping`): those
+/// at the history speeds (known before the sweep, unlike the waterfalls' critical speeds),
+/// recorded as [`figure_runs`] would run them.
+pub fn keep_for_figures(sc: &Scenario, params: &SweepParams, history: Option<&[f64]>) -> Keep {
+    let (speeds, _) = history_speeds(params.from_kmh, params.to_kmh, history);
+    let mesh = sc.bridge.mesh.clone();
+    Keep::at(speeds, move |p| record(p, &mesh, false))
+}
+
 /// The runs behind the figures.
 #[derive(Debug, Clone)]
 pub struct FigureRuns {
@@ -91,6 +121,9 @@ pub struct FigureRuns {
     pub critical_deflection: RunResult,
     pub critical_moment: Option<RunResult>,
     pub non_critical: RunResult,
+    /// the crossings run for the figures, and the history runs taken from a sweep instead
+    pub runs: usize,
+    pub reused: usize,
 }
 
 impl FigureRuns {
@@ -119,8 +152,8 @@ fn sqc_vehicle(v: &Vehicle) -> Option<Vehicle> {
     }
 }
 
-/// One crossing at `kmh` probed at midspan, with about [`WATERFALL_CURVES`] snapshots if
-/// `snapshots`, of `vehicle` instead of the scenario's if given.
+/// One crossing at `kmh` recorded for the figures (`record`), of `vehicle` instead of the
+/// scenario's if given.
 fn run_at(
     sc: &Scenario,
     method: Method,
@@ -130,12 +163,7 @@ fn run_at(
 ) -> Result<RunResult> {
     let mut s = sc.clone();
     s.params.speed = kmh / 3.6;
-    let mid = 0.5 * (s.bridge.mesh.start() + s.bridge.mesh.end());
-    s.params.probes = vec![mid];
-    if snapshots {
-        let steps = ((s.bridge.mesh.length() + 3.0) / s.params.speed / s.params.dt) as usize;
-        s.params.snapshot_every = (steps / WATERFALL_CURVES).max(1);
-    }
+    record(&mut s.params, &sc.bridge.mesh, snapshots);
     if let Some(v) = vehicle {
         s.vehicles[0].vehicle = v;
     }
@@ -144,7 +172,17 @@ fn run_at(
 
 /// The figures' crossings at `speeds`, in parallel.
 pub fn figure_runs(sc: &Scenario, method: Method, speeds: &FigureSpeeds) -> Result<FigureRuns> {
-    let nh = speeds.history.len();
+    figure_runs_reusing(sc, method, speeds, KeptRuns::default())
+}
+
+/// [`figure_runs`], taking the history runs `kept` holds (a sweep's, see [`keep_for_figures`])
+/// instead of running them again.
+pub fn figure_runs_reusing(
+    sc: &Scenario,
+    method: Method,
+    speeds: &FigureSpeeds,
+    mut kept: KeptRuns,
+) -> Result<FigureRuns> {
     let (crit_d, crit_m) = (speeds.critical_deflection, speeds.critical_moment);
     let moment_apart = (crit_m - crit_d).abs() > 0.05;
     // the SQC comparison swaps the vehicle for its sprung-mass equivalent: one vehicle only
@@ -153,9 +191,15 @@ pub fn figure_runs(sc: &Scenario, method: Method, speeds: &FigureSpeeds) -> Resu
     } else {
         None
     };
-    // the history speeds, the SQC, then the waterfalls
-    let mut jobs: Vec<(f64, Option<Vehicle>, bool)> =
-        speeds.history.iter().map(|&v| (v, None, false)).collect();
+    // the history speeds not kept, the SQC, then the waterfalls
+    let reused: Vec<Option<RunResult>> = speeds.history.iter().map(|&v| kept.take(v)).collect();
+    let mut jobs: Vec<(f64, Option<Vehicle>, bool)> = speeds
+        .history
+        .iter()
+        .zip(&reused)
+        .filter(|(_, r)| r.is_none())
+        .map(|(&v, _)| (v, None, false))
+        .collect();
     if sqc.is_some() {
         jobs.push((speeds.sqc, sqc.clone(), false));
     }
@@ -164,17 +208,25 @@ pub fn figure_runs(sc: &Scenario, method: Method, speeds: &FigureSpeeds) -> Resu
         jobs.push((crit_m, None, true));
     }
     jobs.push((speeds.non_critical, None, true));
-    let mut runs: Vec<RunResult> = jobs
+    let (runs, reused_n) = (jobs.len(), reused.iter().flatten().count());
+    let mut ran: Vec<RunResult> = jobs
         .par_iter()
         .map(|(v, veh, snap)| run_at(sc, method, *v, veh.clone(), *snap))
         .collect::<Result<_>>()?;
-    let non_critical = runs.pop().expect("the non-critical run");
-    let critical_moment = if moment_apart { runs.pop() } else { None };
-    let critical_deflection = runs.pop().expect("the critical run");
-    let sqc = if sqc.is_some() { runs.pop() } else { None };
-    debug_assert_eq!(runs.len(), nh);
+    let non_critical = ran.pop().expect("the non-critical run");
+    let critical_moment = if moment_apart { ran.pop() } else { None };
+    let critical_deflection = ran.pop().expect("the critical run");
+    let sqc = if sqc.is_some() { ran.pop() } else { None };
+    // the history runs in the order of their speeds, each kept or just run
+    let mut ran = ran.into_iter();
+    let history: Vec<RunResult> = reused
+        .into_iter()
+        .map(|r| r.or_else(|| ran.next()).expect("a run per history speed"))
+        .collect();
     Ok(FigureRuns {
-        history: runs,
+        runs,
+        reused: reused_n,
+        history,
         sqc,
         critical_deflection,
         critical_moment,
@@ -241,6 +293,21 @@ mod tests {
         let s = figure_speeds(&sweep_over(40.0, 120.0, 92.7), Some(&[60.0, 100.0]));
         assert_eq!(s.history, vec![60.0, 100.0]);
         assert_eq!((s.sqc, s.non_critical), (100.0, 60.0));
+        // the sweep keeps the runs at the same history speeds, known from its range alone
+        let sc = crate::samples::seed_scenario(None).unwrap();
+        for (from, to, h) in [
+            (40.0, 120.0, None),
+            (100.0, 350.0, None),
+            (40.0, 120.0, Some(&[60.0, 100.0][..])),
+        ] {
+            let p = SweepParams {
+                from_kmh: from,
+                to_kmh: to,
+                ..Default::default()
+            };
+            let want = figure_speeds(&sweep_over(from, to, 92.7), h).history;
+            assert_eq!(keep_for_figures(&sc, &p, h).speeds, want);
+        }
         assert!(check_history_speeds(&[10.0, 0.0]).is_err());
         assert!(check_history_speeds(&[f64::NAN]).is_err());
     }

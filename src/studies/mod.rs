@@ -5,6 +5,7 @@ pub mod compare;
 pub mod convergence;
 pub mod crossing;
 pub mod figure_runs;
+pub mod kept_runs;
 pub mod lift_off;
 pub mod run;
 pub mod sweep;

@@ -5,6 +5,8 @@
 use crate::error::{Result, VbiError};
 use crate::model::scenario::{Method, Scenario};
 use crate::results::response::{maxima, Maxima};
+use crate::results::run_result::RunResult;
+pub use crate::studies::kept_runs::{Keep, KeptRuns};
 use crate::studies::run::Prepared;
 use rayon::prelude::*;
 
@@ -149,7 +151,7 @@ impl SweepResult {
 
 /// Maxima of one crossing at `kmh`.
 pub fn evaluate(sc: &Scenario, method: Method, kmh: f64) -> Result<SweepPoint> {
-    evaluate_on(sc, None, method, kmh)
+    evaluate_on(sc, None, method, kmh, None).map(|(p, _)| p)
 }
 
 /// The scenario as a sweep runs it: no histories (the envelopes suffice).
@@ -160,25 +162,37 @@ fn sweep_scenario(sc: &Scenario) -> Scenario {
 }
 
 /// Maxima of one crossing at `kmh` of the sweep's scenario (`sweep_scenario`), on its
-/// prepared bridge when given.
+/// prepared bridge when given; when `keep` wants this speed, the crossing records what it
+/// asks and is returned too.
 fn evaluate_on(
     sc: &Scenario,
     prepared: Option<Prepared<'_, '_>>,
     method: Method,
     kmh: f64,
-) -> Result<SweepPoint> {
+    keep: Option<&Keep>,
+) -> Result<(SweepPoint, Option<RunResult>)> {
     let mut s = sc.clone();
     s.params.speed = kmh / 3.6;
     s.params.histories = false;
+    let keep = keep.filter(|k| k.wants(kmh));
+    if let Some(k) = keep {
+        s.params = k.params(&s.params)?;
+    }
     let mut r = s.run_prepared(prepared, method)?;
     // only the seats are rated in a sweep (the filter costs about 2 ms a point and run); with
-    // several vehicles, the first vehicle's seats (`v1_driver`, `v1_passenger`)
+    // several vehicles, the first vehicle's seats (`v1_driver`, `v1_passenger`); a kept run
+    // gets all its points back
     let v1 = if sc.vehicles.len() > 1 { "v1_" } else { "" };
     let (driver, passenger) = (format!("{v1}driver"), format!("{v1}passenger"));
-    r.comfort_points
-        .retain(|c| c.name == driver || c.name == passenger);
+    let all = std::mem::take(&mut r.comfort_points);
+    r.comfort_points = all
+        .iter()
+        .filter(|c| c.name == driver || c.name == passenger)
+        .cloned()
+        .collect();
     let rated = crate::results::ride::ride_comfort(&r).unwrap_or_default();
-    Ok(SweepPoint {
+    r.comfort_points = all;
+    let p = SweepPoint {
         speed_kmh: kmh,
         maxima: maxima(&r),
         contact_loss: r.contact_loss,
@@ -187,7 +201,8 @@ fn evaluate_on(
         a_w_driver: crate::results::ride::a_w(&rated, &driver),
         a_w_passenger: crate::results::ride::a_w(&rated, &passenger),
         max_abs_acceleration: r.max_acceleration().0,
-    })
+    };
+    Ok((p, keep.map(|_| r)))
 }
 
 /// Brent's method (golden section with parabolic steps; Brent, *Algorithms for Minimization
@@ -278,6 +293,17 @@ pub fn sweep(
     params: &SweepParams,
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
+    sweep_keeping(sc, method, params, &Keep::none(), progress).map(|(r, _)| r)
+}
+
+/// [`sweep`], keeping whole the grid runs `keep` wants (each gives its row as well).
+pub fn sweep_keeping(
+    sc: &Scenario,
+    method: Method,
+    params: &SweepParams,
+    keep: &Keep,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(SweepResult, KeptRuns)> {
     params.validate()?;
     // the bridge is assembled and its effective matrix factorised once for every speed
     let sc = &sweep_scenario(sc);
@@ -299,14 +325,17 @@ pub fn sweep(
         .map(Prepared::Fe)
         .or(basis.as_ref().map(Prepared::FeModal));
     let speeds = params.speeds();
-    let points: Vec<SweepPoint> = speeds
+    let grid: Vec<(SweepPoint, Option<RunResult>)> = speeds
         .par_iter()
         .map(|&v| {
-            let p = evaluate_on(sc, prep, method, v);
+            let p = evaluate_on(sc, prep, method, v, Some(keep));
             progress();
             p
         })
         .collect::<Result<_>>()?;
+    let (points, kept): (Vec<SweepPoint>, Vec<_>) = grid.into_iter().unzip();
+    let kept = speeds.iter().zip(kept);
+    let kept = KeptRuns(kept.filter_map(|(&v, r)| Some((v, r?))).collect());
     let (lo_end, hi_end) = (params.from_kmh, params.to_kmh);
     let end_of = |v: f64| {
         if v - lo_end <= params.tolerance_kmh {
@@ -341,7 +370,7 @@ pub fn sweep(
         let mut runs = Vec::new();
         let (v, at, _) = brent_max(
             |v| {
-                let p = evaluate_on(sc, prep, method, v)?;
+                let (p, _) = evaluate_on(sc, prep, method, v, None)?;
                 runs.push(SweepPoint { refined: true, ..p });
                 Ok((value(&p.maxima), p.maxima))
             },
@@ -371,13 +400,14 @@ pub fn sweep(
     let ((deflection, rd), (moment, rm)) = (d?, m?);
     let mut refinements = rd;
     refinements.extend(rm);
-    Ok(SweepResult {
+    let res = SweepResult {
         runs: points.len() + refinements.len(),
         points,
         refinements,
         deflection,
         moment,
-    })
+    };
+    Ok((res, kept))
 }
 
 #[cfg(test)]
