@@ -122,10 +122,12 @@ impl Figure {
     }
 }
 
-/// Files holding every figure's data and the index `figures.json`.
+/// Files holding every figure's data and the index `figures.json` (the CSVs formatted in
+/// parallel, in the figures' order).
 pub fn data_files(dir: &Path, figs: &[Figure]) -> Vec<(PathBuf, Vec<u8>)> {
+    use rayon::prelude::*;
     let mut out: Vec<(PathBuf, Vec<u8>)> = figs
-        .iter()
+        .par_iter()
         .map(|f| (dir.join(format!("{}.csv", f.name)), f.csv()))
         .collect();
     let index: Vec<serde_json::Value> = figs
