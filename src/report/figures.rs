@@ -8,7 +8,8 @@ use crate::report::plot_waterfall::Waterfall;
 use std::path::{Path, PathBuf};
 
 pub use crate::studies::figure_runs::{
-    check_history_speeds, figure_speeds, FigureSpeeds, HISTORY_SPEEDS, NON_CRITICAL_KMH,
+    check_history_speeds, figure_speeds, keep_for_figures, FigureSpeeds, HISTORY_SPEEDS,
+    NON_CRITICAL_KMH,
 };
 
 /// A waterfall's data: x, the times of the curves, and the field at every x per time.
@@ -121,10 +122,12 @@ impl Figure {
     }
 }
 
-/// Files holding every figure's data and the index `figures.json`.
+/// Files holding every figure's data and the index `figures.json` (the CSVs formatted in
+/// parallel, in the figures' order).
 pub fn data_files(dir: &Path, figs: &[Figure]) -> Vec<(PathBuf, Vec<u8>)> {
+    use rayon::prelude::*;
     let mut out: Vec<(PathBuf, Vec<u8>)> = figs
-        .iter()
+        .par_iter()
         .map(|f| (dir.join(format!("{}.csv", f.name)), f.csv()))
         .collect();
     let index: Vec<serde_json::Value> = figs
