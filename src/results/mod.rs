@@ -2,6 +2,7 @@
 
 pub mod comfort;
 pub mod deck_acceleration;
+mod interpolator;
 pub mod lowpass;
 pub mod recorder;
 pub mod response;

@@ -32,7 +32,7 @@
 //! the Nyquist frequency: the a-v transition would see 80 Hz as 193 Hz). So the cascade runs
 //! at an internal rate L · fs ≥ 8000 Hz (L = ⌈8000 Hz / fs⌉, 100 times the highest weighted
 //! frequency, 80 Hz), fed by a Kaiser-windowed sinc interpolator (β = 9, ±32 input samples,
-//! longer as fs nears 160 Hz); the output is read at the input's own instants (every L-th
+//! longer as fs nears 160 Hz; `interpolator.rs`); the output is read at the input's own instants (every L-th
 //! internal sample), so it has the input's length and step.
 //!
 //! Measured relative error of the digital steady-state gain against the exact |W(f)| (tests
@@ -56,6 +56,7 @@
 
 use crate::error::{Result, VbiError};
 pub use crate::model::weighting::Weighting;
+use crate::results::interpolator::Interpolator;
 use nalgebra::Complex;
 use std::f64::consts::{PI, SQRT_2};
 
@@ -75,9 +76,6 @@ fn interp_half_width(fs: f64) -> usize {
     let gap = 1.0 - 2.0 * HIGHEST_WEIGHTED_HZ / fs;
     ((1.25 * 2.9 / gap).ceil() as usize).clamp(32, 512)
 }
-
-/// Kaiser window shape of the interpolator (stop band ≈ 90 dB).
-const INTERP_BETA: f64 = 9.0;
 
 /// The upward-step part of a weighting (f5, Q5, f6, Q6 in Hz).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -270,11 +268,8 @@ pub struct WeightingFilter {
     /// internal rate = upsample × sample rate
     upsample: usize,
     sections: Vec<Biquad>,
-    /// interpolator half-width K, input samples
-    half_width: usize,
-    /// interpolator taps: `taps[r][k]` weights input `n + k + 1 − K` for the internal sample
-    /// at `n + r / upsample`
-    taps: Vec<Vec<f64>>,
+    /// the internal samples between two inputs
+    interp: Interpolator,
 }
 
 impl WeightingFilter {
@@ -312,8 +307,7 @@ impl WeightingFilter {
             sample_rate_hz: fs,
             upsample,
             sections,
-            half_width: interp_half_width(fs),
-            taps: interpolator_taps(upsample, interp_half_width(fs)),
+            interp: Interpolator::new(upsample, interp_half_width(fs)),
         })
     }
 
@@ -337,45 +331,43 @@ impl WeightingFilter {
 
     /// The weighted signal at the input's samples (same length).
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        // a fixed number of sections keeps their states in registers
+        match self.sections.len() {
+            3 => self.apply_n::<3>(x),
+            4 => self.apply_n::<4>(x),
+            s => unreachable!("{s} sections: a weighting has 3 or 4"),
+        }
+    }
+
+    /// `apply` with `S` sections: per input sample, the sample itself and then the
+    /// interpolated internal samples through the cascade; the output is the first.
+    fn apply_n<const S: usize>(&self, x: &[f64]) -> Vec<f64> {
         let n = x.len();
         if n == 0 {
             return Vec::new();
         }
-        let k_half = self.half_width as isize;
-        // the signal held constant before the first and after the last sample
-        let at = |j: isize| x[j.clamp(0, n as isize - 1) as usize];
-        let mut state: Vec<[f64; 2]> = Vec::with_capacity(self.sections.len());
+        let sec: [Biquad; S] = std::array::from_fn(|k| self.sections[k]);
+        // every section at rest under the signal held at its first value
+        let mut state = [[0.0; 2]; S];
         let mut u = x[0];
-        for s in &self.sections {
-            state.push(s.steady_state(u));
+        for (s, st) in sec.iter().zip(state.iter_mut()) {
+            *st = s.steady_state(u);
             u *= s.dc_gain();
         }
+        let mut window = vec![0.0; 2 * self.interp.half_width()];
+        let mut phases = vec![0.0; self.upsample - 1];
         let mut out = Vec::with_capacity(n);
-        for i in 0..n as isize {
-            for (r, taps) in self.taps.iter().enumerate() {
-                let v = if r == 0 {
-                    x[i as usize]
-                } else {
-                    let j0 = i + 1 - k_half;
-                    let mut acc = 0.0;
-                    if j0 >= 0 && j0 + taps.len() as isize <= n as isize {
-                        let seg = &x[j0 as usize..j0 as usize + taps.len()];
-                        for (h, xv) in taps.iter().zip(seg) {
-                            acc += h * xv;
-                        }
-                    } else {
-                        for (k, h) in taps.iter().enumerate() {
-                            acc += h * at(j0 + k as isize);
-                        }
-                    }
-                    acc
-                };
+        for i in 0..n {
+            self.interp.phases_at(x, i, &mut window, &mut phases);
+            let mut y = x[i];
+            for (s, st) in sec.iter().zip(state.iter_mut()) {
+                y = s.step(st, y);
+            }
+            out.push(y);
+            for &v in &phases {
                 let mut y = v;
-                for (s, st) in self.sections.iter().zip(state.iter_mut()) {
+                for (s, st) in sec.iter().zip(state.iter_mut()) {
                     y = s.step(st, y);
-                }
-                if r == 0 {
-                    out.push(y);
                 }
             }
         }
@@ -395,53 +387,6 @@ pub fn round_sig(v: f64) -> f64 {
 /// Weight `x` (sampled every `dt` s) with `weighting`.
 pub fn weight(weighting: Weighting, x: &[f64], dt: f64) -> Result<Vec<f64>> {
     Ok(WeightingFilter::new(weighting, dt)?.apply(x))
-}
-
-/// Kaiser-windowed sinc taps for each phase r/L, r = 1..L−1 (phase 0 is the sample itself);
-/// each phase normalised to unit sum so a constant passes unchanged.
-fn interpolator_taps(l: usize, half_width: usize) -> Vec<Vec<f64>> {
-    let k = half_width as f64;
-    let i0_beta = bessel_i0(INTERP_BETA);
-    (0..l)
-        .map(|r| {
-            if r == 0 {
-                return Vec::new();
-            }
-            let frac = r as f64 / l as f64;
-            let mut taps: Vec<f64> = (0..2 * half_width)
-                .map(|kk| {
-                    // input index j = n + kk + 1 − K sits at distance t = frac − (kk + 1 − K)
-                    let t = frac - (kk as f64 + 1.0 - k);
-                    let sinc = (PI * t).sin() / (PI * t);
-                    let z = 1.0 - (t / k).powi(2);
-                    let win = if z > 0.0 {
-                        bessel_i0(INTERP_BETA * z.sqrt()) / i0_beta
-                    } else {
-                        0.0
-                    };
-                    sinc * win
-                })
-                .collect();
-            let sum: f64 = taps.iter().sum();
-            taps.iter_mut().for_each(|h| *h /= sum);
-            taps
-        })
-        .collect()
-}
-
-/// Modified Bessel function of the first kind, order 0 (power series; x ≤ 20 here).
-fn bessel_i0(x: f64) -> f64 {
-    let q = x * x / 4.0;
-    let mut term = 1.0;
-    let mut sum = 1.0;
-    for m in 1..200 {
-        term *= q / (m as f64 * m as f64);
-        sum += term;
-        if term < 1e-17 * sum {
-            break;
-        }
-    }
-    sum
 }
 
 #[cfg(test)]

@@ -196,3 +196,80 @@ fn names_parse() {
     assert_eq!("WK".parse::<Weighting>().unwrap(), Weighting::Wk);
     assert!("wx".parse::<Weighting>().is_err());
 }
+
+/// `WeightingFilter::apply` as it was before issue 17 (one serial dot product per phase, the
+/// ends through a clamped index), the reference the faster one must equal bit for bit.
+fn apply_reference(f: &WeightingFilter, x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let k_half = f.interp.half_width() as isize;
+    let all_taps = crate::results::interpolator::taps(f.upsample, f.interp.half_width());
+    let at = |j: isize| x[j.clamp(0, n as isize - 1) as usize];
+    let mut state: Vec<[f64; 2]> = Vec::with_capacity(f.sections.len());
+    let mut u = x[0];
+    for s in &f.sections {
+        state.push(s.steady_state(u));
+        u *= s.dc_gain();
+    }
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n as isize {
+        for (r, taps) in all_taps.iter().enumerate() {
+            let v = if r == 0 {
+                x[i as usize]
+            } else {
+                let j0 = i + 1 - k_half;
+                let mut acc = 0.0;
+                if j0 >= 0 && j0 + taps.len() as isize <= n as isize {
+                    let seg = &x[j0 as usize..j0 as usize + taps.len()];
+                    for (h, xv) in taps.iter().zip(seg) {
+                        acc += h * xv;
+                    }
+                } else {
+                    for (k, h) in taps.iter().enumerate() {
+                        acc += h * at(j0 + k as isize);
+                    }
+                }
+                acc
+            };
+            let mut y = v;
+            for (s, st) in f.sections.iter().zip(state.iter_mut()) {
+                y = s.step(st, y);
+            }
+            if r == 0 {
+                out.push(y);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn apply_equals_the_reference_bit_for_bit() {
+    // L = 8 (1 kHz), 40 (200 Hz), 50 with K = 512 (161 Hz), 2 (7 kHz) and 1 (10 kHz, no
+    // interpolation); records shorter than the interpolator, and longer
+    let mut seed = 0x2631_u64;
+    for w in Weighting::ALL {
+        for dt in [1e-3, 5e-3, 1.0 / 161.0, 1.0 / 7000.0, 1e-4] {
+            let f = WeightingFilter::new(w, dt).unwrap();
+            for n in [1, 2, 5, 63, 64, 65, 1200] {
+                let x: Vec<f64> = (0..n)
+                    .map(|_| {
+                        // xorshift64, uniform in [−1, 1)
+                        seed ^= seed << 13;
+                        seed ^= seed >> 7;
+                        seed ^= seed << 17;
+                        (seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+                    })
+                    .collect();
+                let bits = |v: Vec<f64>| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(f.apply(&x)),
+                    bits(apply_reference(&f, &x)),
+                    "{w}, dt {dt}, n {n}"
+                );
+            }
+        }
+    }
+}
