@@ -1,26 +1,12 @@
 //! Deck acceleration counted up to a frequency cut-off (EN 1991-2 §6.4.6.5(3)) for the methods
 //! that integrate every frequency (direct FE, the seed's modal method): the raw ẅ histories the
 //! recorder kept at every envelope point and probe are low-passed after the run by the
-//! zero-phase Butterworth of `lowpass.rs`, and the peaks |ẅ| and their times are taken from the
-//! filtered records.
+//! zero-phase Butterworth of `lowpass.rs` (all columns at once, `lowpass_columns.rs`), and the
+//! peaks |ẅ| and their times are taken from the filtered records.
 
 use crate::error::{Result, VbiError};
 use crate::results::lowpass::{LowPass, ORDER};
 use crate::results::run_result::{AccelerationFilter, RunResult};
-
-/// The largest |v| of `values` and its time in `times`.
-pub fn peak_abs(times: &[f64], values: &[f64]) -> (f64, f64) {
-    values
-        .iter()
-        .zip(times)
-        .fold((0.0, 0.0), |(m, tm), (v, t)| {
-            if v.abs() > m {
-                (v.abs(), *t)
-            } else {
-                (m, tm)
-            }
-        })
-}
 
 impl RunResult {
     /// Limit the deck acceleration to `cutoff_hz` (`None`: keep every frequency, the peaks
@@ -44,12 +30,10 @@ impl RunResult {
         }
         let filter = LowPass::butterworth(ORDER, fc, 1.0 / self.dt)?;
         let rows = std::mem::take(&mut self.acceleration_series);
-        let (mut raw, mut out, mut scratch) = (Vec::with_capacity(steps), Vec::new(), Vec::new());
-        for k in 0..width {
-            raw.clear();
-            raw.extend(rows.iter().skip(k).step_by(width));
-            filter.filtfilt(&raw, &mut out, &mut scratch);
-            let (a, t) = peak_abs(&self.times, &out);
+        let peaks = filter.peaks_columns(&rows, width);
+        drop(rows);
+        for (k, p) in peaks.iter().enumerate() {
+            let (a, t) = (p.abs, p.row.map_or(0.0, |i| self.times[i]));
             if !a.is_finite() {
                 return Err(VbiError::Numerical(format!(
                     "the low-passed deck acceleration is not finite at {}",

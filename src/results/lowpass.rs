@@ -87,11 +87,14 @@ impl LowPass {
         1.0 / (1.0 + r.powi(2 * self.order as i32))
     }
 
-    /// Samples of the extension at each end: four cut-off periods (at least three per
-    /// filter coefficient), fewer when the record is shorter.
+    /// Samples of the extension at each end of a record of `n` (`pad_rows`).
     pub fn pad_len(&self, n: usize) -> usize {
-        let periods = (4.0 * self.sample_hz / self.cutoff_hz).ceil() as usize;
-        periods.max(3 * (self.order + 1)).min(n.saturating_sub(1))
+        pad_rows(self.order, self.cutoff_hz, self.sample_hz, n)
+    }
+
+    /// The second-order sections [b0, b1, b2, a1, a2].
+    pub(crate) fn sections(&self) -> &[[f64; 5]] {
+        &self.sections
     }
 
     /// `x` filtered forward and backward into `out` (resized to `x.len()`); `scratch` holds
@@ -151,6 +154,14 @@ fn pass_n<'y, const S: usize>(
         }
         *v = x;
     }
+}
+
+/// Samples of the extension at each end of a record of `n` for an order-`order` filter at
+/// `cutoff_hz`: four cut-off periods (at least three per filter coefficient), fewer when the
+/// record is shorter.
+pub fn pad_rows(order: usize, cutoff_hz: f64, sample_hz: f64, n: usize) -> usize {
+    let periods = (4.0 * sample_hz / cutoff_hz).ceil() as usize;
+    periods.max(3 * (order + 1)).min(n.saturating_sub(1))
 }
 
 /// Whether steps of `dt` s resolve a cut-off of `cutoff_hz`: an error below

@@ -4,6 +4,7 @@ pub mod comfort;
 pub mod deck_acceleration;
 mod interpolator;
 pub mod lowpass;
+pub mod lowpass_columns;
 pub mod recorder;
 pub mod response;
 pub mod ride;

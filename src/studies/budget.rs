@@ -159,6 +159,8 @@ struct Shape {
     axles: f64,
     /// ẅ histories kept for a deck-acceleration cut-off: every node and probe (`Recorder`)
     accel_series: f64,
+    /// the lowest cut-off it may have (Hz; EN 1991-2: at least 30 Hz), for the filter's pad
+    accel_cutoff_hz: f64,
 }
 
 fn shape(sc: &Scenario) -> Result<Shape> {
@@ -185,22 +187,30 @@ fn shape(sc: &Scenario) -> Result<Shape> {
             crate::model::run_params::AccelerationCutoff::None => 0.0,
             _ => mesh.nodes.len() as f64 + np,
         },
+        accel_cutoff_hz: match p.acceleration_cutoff {
+            crate::model::run_params::AccelerationCutoff::Hz(hz) => hz,
+            _ => crate::fe::cutoff::EN1991_2_FLOOR_HZ,
+        },
     })
 }
 
-/// Bytes of the ẅ histories a deck-acceleration cut-off keeps (points × steps) and of the
-/// filter's padded copy of one of them.
-fn accel_bytes(s: &Shape, steps: f64) -> f64 {
+/// Bytes of the ẅ histories a deck-acceleration cut-off keeps (points × steps of `dt`) and
+/// of the filter's scratch (`LowPass::filtfilt_columns`): a block of columns' forward outputs
+/// over the steps and the mirrored end (`pad_len`).
+fn accel_bytes(s: &Shape, steps: f64, dt: f64) -> f64 {
     if s.accel_series == 0.0 {
         return 0.0;
     }
-    (steps + 1.0) * s.accel_series * 8.0 + 3.0 * (steps + 1.0) * 8.0
+    use crate::results::lowpass::{pad_rows, ORDER};
+    let pad = pad_rows(ORDER, s.accel_cutoff_hz, 1.0 / dt, (steps + 1.0) as usize) as f64;
+    let block = crate::results::lowpass_columns::BLOCK as f64;
+    ((steps + 1.0) * s.accel_series + (steps + 1.0 + pad) * block) * 8.0
 }
 
 /// One crossing by `method`; `histories`: history.csv is written (simulate), not only kept.
 pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estimate> {
     let s = shape(sc)?;
-    let record = (s.steps + 1.0) * s.recorded * 8.0 + accel_bytes(&s, s.steps);
+    let record = (s.steps + 1.0) * s.recorded * 8.0 + accel_bytes(&s, s.steps, sc.params.dt);
     let output = if histories {
         (s.steps + 1.0) * s.written * CELL_BYTES + s.nodes * 5.0 * CELL_BYTES
     } else {
@@ -358,7 +368,7 @@ pub fn refined_crossing(sc: &Scenario, elements: usize, spans: usize, dt: f64) -
     let nodes = (elements * spans) as f64 + 1.0;
     let steps = crate::model::run_params::step_count(s.duration, dt) as f64;
     let dofs = 2.0 * nodes;
-    let record = (steps + 1.0) * s.recorded * 8.0 + accel_bytes(&s, steps);
+    let record = (steps + 1.0) * s.recorded * 8.0 + accel_bytes(&s, steps, dt);
     Ok(Estimate {
         steps,
         memory: dofs * BYTES_PER_DOF + record,
@@ -415,8 +425,9 @@ mod tests {
             crossing(&none, Method::Fe, false).unwrap(),
         );
         // the seed case: 101 nodes and 1 probe over every step, 8 bytes each, plus the
-        // filter's padded copy of one record (3 records' worth)
-        let expected = (a.steps + 1.0) * (101.0 + 1.0 + 3.0) * 8.0;
+        // filter's 16 columns over the steps and the mirrored end (4 periods of 30 Hz at
+        // dt = 1 ms: 134 steps)
+        let expected = ((a.steps + 1.0) * (101.0 + 1.0) + (a.steps + 1.0 + 134.0) * 16.0) * 8.0;
         assert!((a.memory - b.memory - expected).abs() < 1e-6 * expected);
     }
 
