@@ -88,6 +88,7 @@ impl LowPass {
             // row e of the record extended by the mirrored end (x[n−1−k] at n − 1 + k)
             let at = |e: usize| (if e < n { e } else { 2 * (n - 1) - e }) * width + c0;
             let mut out = |i: usize, y: &[f64; BLOCK]| visit(i, c, &y[c - c0..bw]);
+            touch(rows, width, c0, bw);
             if bw == BLOCK {
                 // a whole block: a copy of known length, inlined
                 let load =
@@ -103,6 +104,20 @@ impl LowPass {
             }
         }
     }
+}
+
+/// Read the cache lines of columns `c0..c0 + bw` of every row once, in a loop of loads alone:
+/// the core keeps many such loads in flight, where a filter pass, with its arithmetic
+/// between them, keeps a few, so the passes then read from the cache instead of waiting on
+/// memory row by row (the record is written long before it is filtered).
+fn touch(rows: &[f64], width: usize, c0: usize, bw: usize) {
+    let mut any = 0.0;
+    for row in rows.chunks_exact(width) {
+        let b = &row[c0..c0 + bw];
+        // 16 values span at most three lines: the first, the middle and the last value
+        any += b[0] + b[bw / 2] + b[bw - 1];
+    }
+    std::hint::black_box(any);
 }
 
 impl LowPass {
