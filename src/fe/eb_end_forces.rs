@@ -163,3 +163,69 @@ impl Pair {
         ]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fe::element::Element;
+    use crate::model::mesh::Section;
+
+    fn values(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1e-2
+            })
+            .collect()
+    }
+
+    /// Both the single and the paired kernels give the generic element path's end forces,
+    /// `end_forces_inv(u + βu̇) + inertia_forces(ü, u̇)`, to the bit, for two different elements.
+    #[test]
+    fn the_kernels_are_the_element_path_to_the_bit() {
+        let el = |h: f64, ei: f64| {
+            let section = Section {
+                ei,
+                mass: 20_000.0,
+                damping: 1750.0,
+                beam: Default::default(),
+            };
+            match Element::new(section, h) {
+                Element::EulerBernoulli(e) => e,
+                Element::Timoshenko(_) => unreachable!("an Euler–Bernoulli section"),
+            }
+        };
+        let (a, b) = (el(1.0, 3.6e10), el(0.37, 1.1e9));
+        let (alpha, beta) = (0.03, 2e-4);
+        let ia = Element::EulerBernoulli(a).inertia(1750.0, alpha);
+        let ib = Element::EulerBernoulli(b).inertia(1750.0, alpha);
+        let generic = |e: &EulerBernoulli, inert: &Inertia, u: &[f64], v: &[f64], w: &[f64]| {
+            let (u, v, w): ([f64; 4], [f64; 4], [f64; 4]) = (four(u, 0), four(v, 0), four(w, 0));
+            let ub = [0, 1, 2, 3].map(|k| u[k] + beta * v[k]);
+            let k = e.end_forces_inv(&ub, 1.0 / e.h);
+            let i = e.inertia_forces(inert, &w, &v);
+            [0, 1, 2, 3].map(|j| k[j] + i[j])
+        };
+        let bits = |f: [f64; 4]| f.map(f64::to_bits);
+        for seed in 0..50 {
+            let (y, yd, ydd) = (
+                values(6, seed),
+                values(6, seed + 100),
+                values(6, seed + 200),
+            );
+            let (fa, fb) = (
+                generic(&a, &ia, &y[..4], &yd[..4], &ydd[..4]),
+                generic(&b, &ib, &y[2..], &yd[2..], &ydd[2..]),
+            );
+            let pair = Pair::of(&EbForces::new(&a, &ia), &EbForces::new(&b, &ib));
+            let [pa, pb] = pair.at(&y, &yd, &ydd, 0, beta);
+            assert_eq!((bits(pa), bits(pb)), (bits(fa), bits(fb)), "seed {seed}");
+            let one =
+                EbForces::new(&b, &ib).dynamic(&four(&y, 2), &four(&yd, 2), &four(&ydd, 2), beta);
+            assert_eq!(bits(one), bits(fb), "seed {seed}");
+        }
+    }
+}
