@@ -35,6 +35,7 @@ pub use modal::dopri::DopriParams;
 pub use modal::integrator::{simulate_modal, simulate_modal_traffic, ModalBasis};
 pub use model::direction::Direction;
 pub use model::mesh::{Beam, Mesh, Section};
+pub use model::method_choice::{choose_method, ArgStyle};
 pub use model::road::Road;
 pub use model::run_params::{ContactModel, RunParams};
 pub use model::scenario::{

@@ -447,25 +447,18 @@ impl PyCase {
 fn parse_method(
     method: &str,
     modes: Option<usize>,
+    cutoff_hz: Option<f64>,
+    modal_damping: Option<f64>,
     warnings: &mut Vec<String>,
 ) -> vbi::Result<Method> {
-    match method {
-        "fe" => {
-            if let Some(n) = modes {
-                warnings.push(format!(
-                    "modes={n} is ignored with method=\"fe\" (it sets the assumed modes of method=\"modal\")"
-                ));
-            }
-            Ok(Method::Fe)
-        }
-        "modal" => match modes.unwrap_or(4) {
-            0 => Err(usage("modes must be at least 1".into())),
-            modes => Ok(Method::Modal { modes }),
-        },
-        other => Err(usage(format!(
-            "method={other:?}: expected \"fe\" or \"modal\""
-        ))),
-    }
+    vbi::choose_method(
+        vbi::ArgStyle::Python,
+        method,
+        modes,
+        cutoff_hz,
+        modal_damping,
+        warnings,
+    )
 }
 
 fn columns<'py>(py: Python<'py>, cols: &[tables::Column]) -> PyResult<Bound<'py, PyDict>> {
@@ -581,8 +574,8 @@ impl Run {
 
 /// One crossing, as `vbi simulate`: returns (run, history, envelope, summary JSON, warnings).
 #[pyfunction]
-#[pyo3(signature = (case, method = "fe", modes = None, speed_kmh = None, allow_large = false))]
-#[allow(clippy::type_complexity)]
+#[pyo3(signature = (case, method = "fe", modes = None, speed_kmh = None, allow_large = false, cutoff_hz = None, modal_damping = None))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn simulate<'py>(
     py: Python<'py>,
     case: &Bound<'py, PyCase>,
@@ -590,6 +583,8 @@ fn simulate<'py>(
     modes: Option<usize>,
     speed_kmh: Option<f64>,
     allow_large: bool,
+    cutoff_hz: Option<f64>,
+    modal_damping: Option<f64>,
 ) -> PyResult<(
     Py<Run>,
     Bound<'py, PyDict>,
@@ -600,7 +595,7 @@ fn simulate<'py>(
     let case = &case.get().case;
     let (run, summary, warnings) = detached(py, move || {
         let mut warnings = Vec::new();
-        let method = parse_method(method, modes, &mut warnings)?;
+        let method = parse_method(method, modes, cutoff_hz, modal_damping, &mut warnings)?;
         let sc = Scenario::from_case(case, speed_kmh)?;
         warnings.extend(sc.warnings.iter().cloned());
         let est = vbi::budget::crossing(&sc, method, true)?;
@@ -696,7 +691,7 @@ impl Sweep {
 
 /// The critical-speed search, as `vbi sweep`: returns (sweep, table, summary JSON, warnings).
 #[pyfunction]
-#[pyo3(signature = (case, from_kmh, to_kmh, step_kmh, method = "fe", modes = None, tolerance_kmh = 0.1, allow_large = false))]
+#[pyo3(signature = (case, from_kmh, to_kmh, step_kmh, method = "fe", modes = None, tolerance_kmh = 0.1, allow_large = false, cutoff_hz = None, modal_damping = None))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn sweep<'py>(
     py: Python<'py>,
@@ -708,11 +703,13 @@ fn sweep<'py>(
     modes: Option<usize>,
     tolerance_kmh: f64,
     allow_large: bool,
+    cutoff_hz: Option<f64>,
+    modal_damping: Option<f64>,
 ) -> PyResult<(Py<Sweep>, Bound<'py, PyDict>, String, Vec<String>)> {
     let case = &case.get().case;
     let (sw, summary, warnings) = detached(py, move || {
         let mut warnings = Vec::new();
-        let method = parse_method(method, modes, &mut warnings)?;
+        let method = parse_method(method, modes, cutoff_hz, modal_damping, &mut warnings)?;
         if !(tolerance_kmh.is_finite() && tolerance_kmh > 0.0) {
             return Err(usage(format!(
                 "tolerance_kmh = {tolerance_kmh}: expected a width > 0 km/h"

@@ -65,3 +65,29 @@ def test_sweep_critical_speeds_are_the_clis(cli, tmp_path):
     assert list(sw.table) == header
     assert sw.table["refined"].dtype == bool
     assert list(sw.grid["speed_kmh"]) == [60, 70, 80, 90, 100]
+
+
+def test_fe_modal_gives_the_clis_files_byte_for_byte(cli, tmp_path):
+    out = tmp_path / "cli"
+    run_cli(
+        cli, "simulate", "--method", "fe-modal", "--cutoff", "40", "--modal-damping", "0.02",
+        "--out", str(out),
+    )
+    res = vbi.simulate(vbi.Case.seed(), method="fe-modal", cutoff_hz=40, modal_damping=0.02)
+    res.write(tmp_path / "py")
+    for name in ["history.csv", "envelope.csv", "summary.json"]:
+        assert (tmp_path / "py" / name).read_bytes() == (out / name).read_bytes(), name
+
+
+def test_fe_modal_arguments_are_checked_with_pythons_names():
+    seed = vbi.Case.seed()
+    with pytest.raises(vbi.UsageError, match='cutoff_hz=30 applies to method="fe-modal" only'):
+        vbi.simulate(seed, method="fe", cutoff_hz=30)
+    with pytest.raises(vbi.UsageError, match="needs modes=N .* or cutoff_hz=HZ"):
+        vbi.sweep(seed, speeds=[70, 72], method="fe-modal")
+    with pytest.warns(vbi.VbiWarning, match="upper end of the range"):
+        sw = vbi.sweep(seed, speeds=[70, 72], method="fe-modal", modes=8)
+        fe = vbi.sweep(seed, speeds=[70, 72])
+    assert sw.summary["method"] != fe.summary["method"]
+    # eight FE modes of the seed span give direct FE's peak deflection to 5 parts in 10⁵
+    assert sw.summary["y_maxmax_m"] == pytest.approx(fe.summary["y_maxmax_m"], rel=2e-4)

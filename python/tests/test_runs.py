@@ -99,7 +99,7 @@ def test_validate_returns_the_rows(repo, tmp_path):
 
 def test_errors_are_exceptions_with_the_clis_message():
     seed = vbi.Case.seed()
-    with pytest.raises(vbi.UsageError, match='expected "fe" or "modal"'):
+    with pytest.raises(vbi.UsageError, match='expected "fe", "fe-modal" or "modal"'):
         vbi.simulate(seed, method="newmark")
     with pytest.raises(vbi.NumericalError, match="non-finite") as e:
         with warnings.catch_warnings():

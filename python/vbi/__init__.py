@@ -309,16 +309,23 @@ def simulate(
     *,
     speed_kmh: Optional[float] = None,
     allow_large: bool = False,
+    cutoff_hz: Optional[float] = None,
+    modal_damping: Optional[float] = None,
 ) -> Result:
     """One crossing of the vehicle over the bridge, as ``vbi simulate``.
 
     Parameters:
         case: a :class:`Case` (or a dict of the case file's tables, a case file's path, or
             None for the seed case).
-        method: ``"fe"`` (Hermite finite elements, Newmark-beta) or ``"modal"`` (the seed's
-            assumed-modes Galerkin method, Dormand-Prince).
-        modes: assumed modes for ``method="modal"`` (default 4, as the seed).
+        method: ``"fe"`` (Hermite finite elements, Newmark-beta), ``"fe-modal"`` (the FE
+            bridge's lowest modes superposed, as ``--method fe-modal``) or ``"modal"`` (the
+            seed's assumed-modes Galerkin method, Dormand-Prince).
+        modes: assumed modes for ``method="modal"`` (default 4, as the seed); for
+            ``"fe-modal"`` the number of FE modes (or give ``cutoff_hz``).
         speed_kmh: vehicle speed, km/h; overrides the case's ``run.speed_kmh``.
+        cutoff_hz: ``"fe-modal"`` only: every FE mode up to this frequency, Hz.
+        modal_damping: ``"fe-modal"`` only: one damping ratio for every mode (0.02 is 2 %)
+            instead of the bridge's damping projected on the modes.
         allow_large: run even when the estimated memory, output or time is beyond the limits.
 
     Returns a :class:`Result` (history and envelope arrays, the summary). Releases the GIL
@@ -326,7 +333,7 @@ def simulate(
     :class:`NumericalError`.
     """
     raw, history, envelope, summary, warns = _vbi.simulate(
-        _case(case), method, modes, speed_kmh, allow_large
+        _case(case), method, modes, speed_kmh, allow_large, cutoff_hz, modal_damping
     )
     _warn(warns)
     return Result(raw, history, envelope, summary, warns)
@@ -367,6 +374,8 @@ def sweep(
     *,
     tolerance_kmh: float = 0.1,
     allow_large: bool = False,
+    cutoff_hz: Optional[float] = None,
+    modal_damping: Optional[float] = None,
 ) -> SweepResult:
     """The seed's critical-speed search, as ``vbi sweep``: one crossing per grid speed (in
     parallel), then a Brent refinement of the speeds of the largest y_maxmax and M_maxmax.
@@ -376,7 +385,9 @@ def sweep(
         speeds: the grid, km/h: ascending and evenly spaced, the last interval may be shorter,
             e.g. ``range(40, 121)`` (the default, 40 to 120 km/h by 1 km/h) or
             ``numpy.arange(60, 90.5, 0.5)``.
-        method: ``"fe"`` or ``"modal"``; modes: assumed modes for ``"modal"`` (default 4).
+        method: ``"fe"``, ``"fe-modal"`` or ``"modal"``; modes: assumed modes for ``"modal"``
+            (default 4), FE modes for ``"fe-modal"``; cutoff_hz, modal_damping: as in
+            :func:`simulate` (``"fe-modal"`` only; its modes are solved once for every speed).
         tolerance_kmh: width of the refinement's final bracket, km/h.
         allow_large: run even when the estimated memory, output or time is beyond the limits.
 
@@ -385,7 +396,8 @@ def sweep(
     """
     lo, hi, step = _grid(speeds)
     raw, table, summary, warns = _vbi.sweep(
-        _case(case), lo, hi, step, method, modes, tolerance_kmh, allow_large
+        _case(case), lo, hi, step, method, modes, tolerance_kmh, allow_large, cutoff_hz,
+        modal_damping,
     )
     _warn(warns)
     return SweepResult(raw, table, summary, warns)

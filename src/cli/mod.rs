@@ -6,7 +6,7 @@
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::process::ExitCode;
-use vbi::{output, Case, Method, ModalDamping, ModeSelection, Result, VbiError};
+use vbi::{output, Case, Method, Result, VbiError};
 
 /// A line on stdout. A closed pipe (`vbi … | head -1`) silences the rest of the printing and
 /// the run goes on to write its files; any other failure (`> /dev/full`) is an I/O error.
@@ -181,74 +181,25 @@ impl MethodArgs {
     }
 }
 
-/// `--method`, `--modes`, `--cutoff` and `--modal-damping`; a flag that does not apply to the
-/// method is a usage error, except `--modes` with `fe` (reported as ignored, as before).
+/// `--method`, `--modes`, `--cutoff` and `--modal-damping` (`vbi::choose_method`, the rules
+/// the Python package shares); an ignored flag is a warning on stderr.
 fn parse_method(
     method: &str,
     modes: Option<usize>,
     cutoff: Option<f64>,
     modal_damping: Option<f64>,
 ) -> Result<Method> {
-    let only_fe_modal = |flag: &str| {
-        Err(VbiError::Usage(format!(
-            "{flag} applies to --method fe-modal only, not to --method {method}"
-        )))
-    };
-    if method != "fe-modal" {
-        if let Some(f) = cutoff {
-            return only_fe_modal(&format!("--cutoff {f}"));
-        }
-        if let Some(z) = modal_damping {
-            return only_fe_modal(&format!("--modal-damping {z}"));
-        }
+    let mut warnings = Vec::new();
+    let m = vbi::choose_method(
+        vbi::ArgStyle::Cli,
+        method,
+        modes,
+        cutoff,
+        modal_damping,
+        &mut warnings,
+    )?;
+    for w in warnings {
+        eprintln!("warning: {w}");
     }
-    match method {
-        "fe" => {
-            if let Some(n) = modes {
-                eprintln!("warning: --modes {n} is ignored with --method fe (it sets the assumed modes of --method modal)");
-            }
-            Ok(Method::Fe)
-        }
-        "modal" => match modes.unwrap_or(4) {
-            0 => Err(VbiError::Usage("--modes must be at least 1".into())),
-            modes => Ok(Method::Modal { modes }),
-        },
-        "fe-modal" => {
-            let modes = match (modes, cutoff) {
-                (Some(_), Some(_)) => {
-                    return Err(VbiError::Usage(
-                        "--modes and --cutoff both choose the modes of --method fe-modal: give one".into(),
-                    ))
-                }
-                (None, None) => {
-                    return Err(VbiError::Usage(
-                        "--method fe-modal needs --modes N (the lowest N FE modes) or --cutoff HZ (every mode up to HZ)".into(),
-                    ))
-                }
-                (Some(0), None) => {
-                    return Err(VbiError::Usage("--modes must be at least 1".into()))
-                }
-                (Some(n), None) => ModeSelection::Count(n),
-                (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
-                    return Err(VbiError::Usage(format!(
-                        "--cutoff {f}: expected a frequency > 0 in Hz"
-                    )))
-                }
-                (None, Some(f)) => ModeSelection::UpToHz(f),
-            };
-            let damping = match modal_damping {
-                None => ModalDamping::Projected,
-                Some(z) if z.is_finite() && (0.0..1.0).contains(&z) => ModalDamping::Ratio(z),
-                Some(z) => {
-                    return Err(VbiError::Usage(format!(
-                        "--modal-damping {z}: expected a damping ratio >= 0 and < 1 (0.02 is 2 %)"
-                    )))
-                }
-            };
-            Ok(Method::FeModal { modes, damping })
-        }
-        other => Err(VbiError::Usage(format!(
-            "--method {other}: expected fe, fe-modal or modal"
-        ))),
-    }
+    Ok(m)
 }

@@ -4,6 +4,7 @@ pub mod direction;
 pub mod dof_map;
 pub mod hermite;
 pub mod mesh;
+pub mod method_choice;
 pub mod road;
 pub mod run_params;
 pub mod scenario;
