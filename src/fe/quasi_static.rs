@@ -191,10 +191,7 @@ impl<'a> QuasiStatic<'a> {
         let (mesh, sys, p) = (self.mesh, self.sys, self.params);
         self.loads.clear();
         for (a, ax) in self.traffic.system.axles.iter().enumerate() {
-            let x = self
-                .traffic
-                .placement(a)
-                .position(p, mesh.start(), mesh.end(), t, ax.offset);
+            let x = self.traffic.axle_x(p, mesh, t, a);
             if let Some(loc) = mesh.locate(x) {
                 self.loads.push(PointLoad {
                     element: loc.element,

@@ -7,6 +7,7 @@
 
 use crate::error::Result;
 use crate::model::direction::Direction;
+use crate::model::mesh::Mesh;
 use crate::model::run_params::{exit_time, RunParams};
 use crate::model::vehicle::{Contact, Vehicle, VehicleSystem};
 use nalgebra::DMatrix;
@@ -169,6 +170,20 @@ impl Traffic {
     #[inline]
     pub fn placement(&self, a: usize) -> &Placement {
         &self.placements[self.axle_vehicle[a]]
+    }
+
+    /// Deck coordinate of axle `a` at time t on `mesh`.
+    #[inline]
+    pub fn axle_x(&self, params: &RunParams, mesh: &Mesh, t: f64, a: usize) -> f64 {
+        let offset = self.system.axles[a].offset;
+        self.placement(a)
+            .position(params, mesh.start(), mesh.end(), t, offset)
+    }
+
+    /// Deck coordinate of the first vehicle's front axle at time t on `mesh`.
+    #[inline]
+    pub fn front_x(&self, params: &RunParams, mesh: &Mesh, t: f64) -> f64 {
+        self.placements[0].position(params, mesh.start(), mesh.end(), t, 0.0)
     }
 
     /// The same vehicles riding `approach` metres of rigid ground before the deck and after

@@ -211,18 +211,13 @@ impl<'a> ModalStepper<'a> {
     /// Deck coordinate of axle `a` at time t.
     #[inline]
     pub fn axle_x(&self, t: f64, a: usize) -> f64 {
-        let mesh = self.basis.mesh;
-        let offset = self.vehicle.axles[a].offset;
-        self.traffic
-            .placement(a)
-            .position(self.params, mesh.start(), mesh.end(), t, offset)
+        self.traffic.axle_x(self.params, self.basis.mesh, t, a)
     }
 
     /// Deck coordinate of the first vehicle's front axle at time t.
     #[inline]
     pub fn front_x(&self, t: f64) -> f64 {
-        let mesh = self.basis.mesh;
-        self.traffic.placements[0].position(self.params, mesh.start(), mesh.end(), t, 0.0)
+        self.traffic.front_x(self.params, self.basis.mesh, t)
     }
 
     /// q̈₀ from ΦᵀMΦ q̈₀ = ΦᵀF₀ with the static axle loads on the deck at t = 0; a rigid mass
