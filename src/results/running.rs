@@ -27,8 +27,8 @@ impl Running {
     /// Fold the values `x` of instant `t` in (`Extremes::add` at every point).
     #[inline]
     pub fn add(&mut self, t: f64, x: &[f64]) {
-        keep_if(t, x, &mut self.max, &mut self.t_max, |v, m| v > m);
-        keep_if(t, x, &mut self.min, &mut self.t_min, |v, m| v < m);
+        keep_if(t, x, &mut self.max, &mut self.t_max, |v| v, false);
+        keep_if(t, x, &mut self.min, &mut self.t_min, |v| v, true);
     }
 
     pub fn extremes(&self) -> Vec<Extremes> {
@@ -81,15 +81,23 @@ impl RunningAbs {
 
     #[inline]
     pub fn add(&mut self, t: f64, x: &[f64]) {
-        keep_if_abs(t, x, &mut self.max, &mut self.t);
+        keep_if(t, x, &mut self.max, &mut self.t, f64::abs, false);
     }
 }
 
-/// `best[i], at[i] = x[i], t` where `better(x[i], best[i])`, four points at a time as fixed-size
-/// arrays (the form the compiler turns into packed compares and masks; a plain indexed loop
-/// stays scalar with a branch per point).
+/// `best[i], at[i] = v, t` with v = `value(x[i])` where `v > best[i]` (or `v < best[i]` with
+/// `below`), four points at a time as fixed-size arrays (the form the compiler turns into
+/// packed compares and masks; a plain indexed loop stays scalar with a branch per point).
 #[inline(always)]
-fn keep_if(t: f64, x: &[f64], best: &mut [f64], at: &mut [f64], better: impl Fn(f64, f64) -> bool) {
+fn keep_if(
+    t: f64,
+    x: &[f64],
+    best: &mut [f64],
+    at: &mut [f64],
+    value: impl Fn(f64) -> f64,
+    below: bool,
+) {
+    let better = |v: f64, b: f64| if below { v < b } else { v > b };
     let n = x.len();
     let (best, at) = (&mut best[..n], &mut at[..n]);
     let split = n - n % 4;
@@ -102,46 +110,18 @@ fn keep_if(t: f64, x: &[f64], best: &mut [f64], at: &mut [f64], better: impl Fn(
         let mut bv: [f64; 4] = (&*bc).try_into().expect("4 values");
         let mut tv: [f64; 4] = (&*tc).try_into().expect("4 values");
         for k in 0..4 {
-            let up = better(xv[k], bv[k]);
-            bv[k] = if up { xv[k] } else { bv[k] };
+            let v = value(xv[k]);
+            let up = better(v, bv[k]);
+            bv[k] = if up { v } else { bv[k] };
             tv[k] = if up { t } else { tv[k] };
         }
         bc.copy_from_slice(&bv);
         tc.copy_from_slice(&tv);
     }
     for i in split..n {
-        if better(x[i], best[i]) {
-            (best[i], at[i]) = (x[i], t);
-        }
-    }
-}
-
-/// `keep_if` of |x| against a running maximum.
-#[inline(always)]
-fn keep_if_abs(t: f64, x: &[f64], best: &mut [f64], at: &mut [f64]) {
-    let n = x.len();
-    let (best, at) = (&mut best[..n], &mut at[..n]);
-    let split = n - n % 4;
-    let chunks = x[..split]
-        .chunks_exact(4)
-        .zip(best[..split].chunks_exact_mut(4))
-        .zip(at[..split].chunks_exact_mut(4));
-    for ((xc, bc), tc) in chunks {
-        let xv: [f64; 4] = xc.try_into().expect("4 values");
-        let mut bv: [f64; 4] = (&*bc).try_into().expect("4 values");
-        let mut tv: [f64; 4] = (&*tc).try_into().expect("4 values");
-        for k in 0..4 {
-            let a = xv[k].abs();
-            let up = a > bv[k];
-            bv[k] = if up { a } else { bv[k] };
-            tv[k] = if up { t } else { tv[k] };
-        }
-        bc.copy_from_slice(&bv);
-        tc.copy_from_slice(&tv);
-    }
-    for i in split..n {
-        if x[i].abs() > best[i] {
-            (best[i], at[i]) = (x[i].abs(), t);
+        let v = value(x[i]);
+        if better(v, best[i]) {
+            (best[i], at[i]) = (v, t);
         }
     }
 }
