@@ -373,30 +373,12 @@ fn the_cli_refuses_bad_method_flags_with_exit_code_2() {
     }
 }
 
+mod counting_alloc;
+
 mod allocations {
     //! The fe-modal time loop allocates nothing per step: two crossings with different step
     //! counts make the same number of allocations (as tests/no_alloc.rs does for FE).
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    struct Counting;
-
-    thread_local! {
-        static ALLOCS: Cell<usize> = const { Cell::new(0) };
-    }
-
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-            let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-            unsafe { System.alloc(l) }
-        }
-        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-            unsafe { System.dealloc(p, l) }
-        }
-    }
-
-    #[global_allocator]
-    static GLOBAL: Counting = Counting;
+    use super::counting_alloc::allocations;
 
     #[test]
     fn the_fe_modal_time_loop_allocates_nothing_per_step() {
@@ -410,9 +392,9 @@ mod allocations {
                 let mut sc = base.clone();
                 sc.params.speed = kmh / 3.6;
                 let traffic = sc.traffic();
-                let before = ALLOCS.with(|c| c.get());
+                let before = allocations();
                 let r = vbi::simulate_fe_modal(&basis, &traffic, &sc.road, &sc.params).unwrap();
-                (ALLOCS.with(|c| c.get()) - before, r.times.len())
+                (allocations() - before, r.times.len())
             };
             let (a_fast, n_fast) = count(200.0);
             let (a_slow, n_slow) = count(100.0);

@@ -120,19 +120,13 @@ impl BandRows {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fe::factor::tests::uniform;
     use crate::model::mesh::{Mesh, Section};
     use crate::model::support::Support;
 
     fn values(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-            })
-            .collect()
+        let mut state = seed;
+        (0..n).map(|_| uniform(&mut state)).collect()
     }
 
     /// Bit for bit the products of `BridgeSystem::matvec` and `matvec2`, on meshes whose

@@ -168,18 +168,13 @@ impl Pair {
 mod tests {
     use super::*;
     use crate::fe::element::Element;
+    use crate::fe::factor::tests::uniform;
     use crate::model::mesh::Section;
 
+    /// Nodal values of the order of a deck's (1e-2).
     fn values(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1e-2
-            })
-            .collect()
+        let mut state = seed + 1;
+        (0..n).map(|_| 1e-2 * uniform(&mut state)).collect()
     }
 
     /// Both the single and the paired kernels give the generic element path's end forces,

@@ -290,4 +290,4 @@ fn symbolic(
 
 #[cfg(test)]
 #[path = "factor_tests.rs"]
-mod tests;
+pub(crate) mod tests;

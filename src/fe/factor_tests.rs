@@ -234,8 +234,9 @@ fn banded_system(n: usize, b: usize, entry: impl Fn(usize, usize) -> f64) -> Bri
     }
 }
 
-/// Uniform in [−1, 1) from a fixed-seed xorshift, so the matrices repeat exactly.
-fn uniform(state: &mut u64) -> f64 {
+/// Uniform in [−1, 1) from a fixed-seed xorshift (a nonzero state), so the values repeat
+/// exactly (also the random inputs of other fe tests).
+pub(crate) fn uniform(state: &mut u64) -> f64 {
     *state ^= *state << 13;
     *state ^= *state >> 7;
     *state ^= *state << 17;
