@@ -99,18 +99,16 @@ impl LinePlot<'_> {
             }
             y = (lo, hi);
         } else if rows > 0 {
-            // Estimated legend box as fractions of the plotting area (about 1050×620 px).
             let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
-            let wf = (90.0 + 13.0 * chars as f64) / 1050.0;
-            let hf = (30.0 + 30.0 * rows as f64) / 620.0;
-            let x_left = x.1 - wf * (x.1 - x.0);
-            let top = pts().filter(|p| p.0 >= x_left).map(|p| p.1);
-            if let Some((_, t)) = bounds(top) {
-                let pad = t + 0.03 * (y.1 - y.0);
-                if pad > y.1 - hf * (y.1 - y.0) && hf < 0.6 {
-                    y.1 = (pad - hf * y.0) / (1.0 - hf);
-                }
-            }
+            let legend = Legend {
+                chars,
+                rows,
+                pad: 0.03,
+                max_height: 0.6,
+            };
+            y = legend.clear(x, y, |x_left| {
+                pts().filter(move |p| p.0 >= x_left).map(|p| p.1)
+            });
         }
         save(
             stem,
@@ -257,6 +255,39 @@ pub(super) fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Segments {
     }
     out.retain(|s| !s.is_empty());
     out
+}
+
+/// A legend box at the top right, estimated as fractions of the plotting area (about
+/// 1050×620 px) from its `rows` entries of at most `chars` characters.
+pub(super) struct Legend {
+    pub chars: usize,
+    pub rows: usize,
+    /// clearance above the data under the box, as a fraction of the vertical range
+    pub pad: f64,
+    /// a box taller than this fraction of the area is left to overlap
+    pub max_height: f64,
+}
+
+impl Legend {
+    /// The vertical range `y` raised so that the box clears the data under it;
+    /// `under(x_left)` gives the y values right of the box's left edge.
+    pub(super) fn clear<I: Iterator<Item = f64>>(
+        &self,
+        x: (f64, f64),
+        mut y: (f64, f64),
+        under: impl FnOnce(f64) -> I,
+    ) -> (f64, f64) {
+        let wf = (90.0 + 13.0 * self.chars as f64) / 1050.0;
+        let hf = (30.0 + 30.0 * self.rows as f64) / 620.0;
+        let x_left = x.1 - wf * (x.1 - x.0);
+        if let Some((_, t)) = bounds(under(x_left)) {
+            let pad = t + self.pad * (y.1 - y.0);
+            if pad > y.1 - hf * (y.1 - y.0) && hf < self.max_height {
+                y.1 = (pad - hf * y.0) / (1.0 - hf);
+            }
+        }
+        y
+    }
 }
 
 /// The smallest and largest finite value, if any.

@@ -2,7 +2,7 @@
 //! limits), written as PNG and SVG like every figure (see `plot`).
 
 use crate::report::plot::{
-    axes, bounds, mesh, range, save, segments, stroke, Figure, PlotError, Segments, Series,
+    axes, mesh, range, save, segments, stroke, Figure, Legend, PlotError, Segments, Series,
     COLOURS, FONT,
 };
 use plotters::coord::Shift;
@@ -41,21 +41,25 @@ impl LimitPlot<'_> {
             .chain(self.limits.iter().map(|l| l.0))
             .chain([0.0]);
         let mut y = range(ys).ok_or_else(|| fail("no finite data".into()))?;
-        // the legend box as fractions of the plotting area (about 1050×620 px), as LinePlot
-        let chars = self.series.iter().map(|s| s.label.chars().count()).max();
-        let wf = (90.0 + 13.0 * chars.unwrap_or(0) as f64) / 1050.0;
-        let hf = (30.0 + 30.0 * self.series.len() as f64) / 620.0;
-        let x_left = x.1 - wf * (x.1 - x.0);
-        let under = pts()
-            .filter(|p| p.0 >= x_left)
-            .map(|p| p.1)
-            .chain(self.limits.iter().map(|l| l.0));
-        if let Some((_, t)) = bounds(under) {
-            let pad = t + 0.08 * (y.1 - y.0);
-            if pad > y.1 - hf * (y.1 - y.0) && hf < 0.8 {
-                y.1 = (pad - hf * y.0) / (1.0 - hf);
-            }
-        }
+        // the legend box as LinePlot's, with more clearance for the limit labels
+        let legend = Legend {
+            chars: self
+                .series
+                .iter()
+                .map(|s| s.label.chars().count())
+                .max()
+                .unwrap_or(0),
+            rows: self.series.len(),
+            pad: 0.08,
+            max_height: 0.8,
+        };
+        let limits = self.limits.iter().map(|l| l.0);
+        y = legend.clear(x, y, |x_left| {
+            pts()
+                .filter(move |p| p.0 >= x_left)
+                .map(|p| p.1)
+                .chain(limits)
+        });
         save(
             stem,
             &Limits {
