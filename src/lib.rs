@@ -12,6 +12,7 @@ mod fe;
 mod input;
 mod modal;
 mod model;
+mod number_text;
 mod progress;
 mod reference;
 mod report;
@@ -20,7 +21,7 @@ pub mod samples;
 mod studies;
 
 // The API: the types a study is built from, and the function families by name.
-pub use error::{Result, VbiError, EXIT_INTERRUPTED};
+pub use error::{Result, VbiError, EXIT_INTERRUPTED, EXIT_WRITE};
 pub use fe::assembly::BridgeSystem;
 pub use fe::coupled::{simulate, simulate_prepared};
 pub use fe::factor::SpdFactor;
@@ -46,6 +47,7 @@ pub use model::traffic::{Placement, Traffic};
 pub use model::vehicle::{
     self, AxleTrain, HalfCar, MovingForce, MovingMass, QuarterCar, SprungMass, Vehicle,
 };
+pub use number_text::num;
 pub use results::comfort::ComfortParams;
 pub use results::run_result::RunResult;
 pub use results::weighting::Weighting;
@@ -55,7 +57,7 @@ pub use studies::sweep::{
 };
 
 pub use fe::{modes, quasi_static, statics};
-pub use input::{diagnostics, mesh_file};
+pub use input::{absolute_paths, diagnostics, mesh_file};
 pub use progress::with_hook;
 pub use reference::{analytic, closed_form};
 pub use report::{convergence_files, tables};

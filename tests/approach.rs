@@ -258,3 +258,75 @@ fn the_modal_method_rides_the_approach_as_well() {
         assert!((got / exact - 1.0).abs() < 1e-3, "{got} vs {exact}");
     }
 }
+
+/// The lowest `n` FE modes for `Method::FeModal`, damped as the FE bridge is.
+fn fe_modal(n: usize) -> Method {
+    Method::FeModal {
+        modes: vbi::ModeSelection::Count(n),
+        damping: vbi::ModalDamping::Projected,
+    }
+}
+
+#[test]
+fn fe_modal_rides_the_approach_as_well() {
+    // the same closed form of base excitation as direct FE and the modal method above
+    let mut sc = scenario(
+        &format!("profile = \"smooth\"\napproach_m = {APPROACH}"),
+        "",
+    )
+    .unwrap();
+    sc.road = sine_road();
+    let res = sc.run_with(fe_modal(4)).unwrap();
+    let body = res.vehicle_dof(0, "sprung_bounce_m").unwrap();
+    let acc = &res.vehicle_acceleration[body];
+    let exact = closed_form_rms(2.0 * PI * V / LAMBDA);
+    for (from, to) in [(4000, 6000), (6500, 7500)] {
+        let got = rms(&acc[from..to]);
+        assert!((got / exact - 1.0).abs() < 1e-3, "{got} vs {exact}");
+    }
+}
+
+/// Issue 25's case: the seed half-car on an ISO 8608 class C road (seed 3) with 20 m of
+/// approach at 72 km/h. fe-modal once ran the deck alone (6150 steps, a constant 21.3 kN on the
+/// approach); every method now rides the approach with direct FE's steps and comfort.
+#[test]
+fn every_method_gives_direct_fe_s_approach() {
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/seed_roads_case.toml"),
+    )
+    .unwrap()
+    .replace(
+        "class = \"C\"",
+        "class = \"C\"\nseed = 3\napproach_m = 20.0",
+    );
+    let case = Case::parse(&text, CaseSource::File("c.toml".into())).unwrap();
+    let sc = Scenario::from_case(&case, None).unwrap();
+    let approach_a_w = |res: &vbi::RunResult| {
+        let rated = ride_comfort(res).unwrap();
+        let d = rated.iter().find(|p| p.point == "driver").unwrap();
+        d.approach.as_ref().expect("an approach window").a_w_m_s2
+    };
+    let fe = sc.run_with(Method::Fe).unwrap();
+    let reference = approach_a_w(&fe);
+    // 1 s on the approach at 20 m/s: the front axle's force is the road's, not the static load
+    let on_approach = |res: &vbi::RunResult| {
+        let f: Vec<f64> = res.contact_force[0][..900].to_vec();
+        f.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - f.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
+    assert!(on_approach(&fe) > 1e3, "{}", on_approach(&fe));
+    for method in [fe_modal(20), Method::Modal { modes: 4 }] {
+        let res = sc.run_with(method).unwrap();
+        assert_eq!(res.times.len(), fe.times.len(), "{method:?}: steps");
+        let a_w = approach_a_w(&res);
+        assert!(
+            (a_w / reference - 1.0).abs() < 0.01,
+            "{method:?}: {a_w} vs {reference}"
+        );
+        let spread = on_approach(&res);
+        assert!(
+            (spread / on_approach(&fe) - 1.0).abs() < 0.01,
+            "{method:?}: {spread}"
+        );
+    }
+}

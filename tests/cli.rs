@@ -459,7 +459,9 @@ fn an_existing_output_directory_needs_force() {
     assert!(stderr.contains("keep.txt"), "{stderr}");
     assert!(!out.join("history.csv").exists() && out.join("keep.txt").exists());
     std::fs::remove_file(out.join("keep.txt")).unwrap();
+    // a stale output of an earlier run, listed in the record of what vbi wrote there
     std::fs::write(out.join("old.csv"), "stale").unwrap();
+    std::fs::write(out.join(".vbi-files"), "old.csv\n").unwrap();
     let (code, _, stderr) = vbi(&["simulate", "--out", out.to_str().unwrap(), "--force"]);
     assert_eq!(code, 0, "{stderr}");
     assert!(out.join("history.csv").exists() && !out.join("old.csv").exists());

@@ -325,14 +325,7 @@ fn bad_selections_are_refused() {
             .contains("below the bridge's first natural frequency f1 = 0.2107"),
         "{e}"
     );
-    let mut uni = sc.clone();
-    uni.params.contact = vbi::ContactModel::Unilateral;
-    let e = err(fe_modal(4), &uni);
-    assert_eq!(e.exit_code(), 2);
-    assert!(
-        e.to_string().contains("`run.contact`") && e.to_string().contains("fe-modal"),
-        "{e}"
-    );
+    // unilateral contact is no longer refused (tests/unilateral.rs runs it)
     let ratio = Method::FeModal {
         modes: ModeSelection::Count(4),
         damping: ModalDamping::Ratio(1.5),
@@ -402,4 +395,41 @@ mod allocations {
             assert_eq!(a_fast, a_slow, "{n_fast} vs {n_slow} steps");
         }
     }
+}
+
+/// Issue 25: with dt = 0.01 s the default (EN 1991-2) cut-off cannot be resolved; direct FE
+/// warns and reports the deck acceleration unfiltered, and fe-modal now does the same instead
+/// of refusing with its basis's top mode, blamed on a key the user never set.
+#[test]
+fn fe_modal_runs_what_direct_fe_runs_with_a_coarse_step() {
+    let dir = std::env::temp_dir().join(format!("vbi-fe-modal-dt-{}", std::process::id()));
+    let case = dir.with_extension("toml");
+    let text = vbi::SEED_CASE.replace("dt = 0.001  ", "dt = 0.01   ");
+    std::fs::write(&case, text).unwrap();
+    let mut acc = Vec::new();
+    for method in [
+        &["--method", "fe"][..],
+        &["--method", "fe-modal", "--modes", "10"],
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"))
+            .arg("simulate")
+            .arg(&case)
+            .args(method)
+            .arg("--out")
+            .arg(&dir)
+            .arg("--force")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{method:?}: {stderr}");
+        assert!(stderr.contains("unfiltered"), "{method:?}: {stderr}");
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        acc.push(s["y_maxmax_m"].as_f64().unwrap());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::remove_file(&case).ok();
+    // ten modes carry the seed deflection (README: 7.4e-6 with 16); the coarse step is shared
+    assert!((acc[1] / acc[0] - 1.0).abs() < 1e-3, "{acc:?}");
 }

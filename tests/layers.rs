@@ -6,8 +6,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// Import order, lowest first: a layer may use the layers before it and itself.
-const LAYERS: [(&str, u32); 13] = [
+const LAYERS: [(&str, u32); 14] = [
     ("error", 0),
+    ("number_text", 0),
     ("progress", 0),
     ("model", 1),
     ("reference", 2),

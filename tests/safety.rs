@@ -296,9 +296,16 @@ fn force_replaces_the_whole_output_directory() {
     let out = d.join("run");
     let (code, _, stderr) = vbi(&["simulate", "--speed", "88", "--out", s(&out)]);
     assert_eq!(code, 0, "{stderr}");
+    // a figure of an earlier run, listed in the record of what vbi wrote there
     write(
         &out.join("fig03_midspan_deflection_93.5kmh.png"),
         "old figure",
+    );
+    let record = out.join(".vbi-files");
+    let listed = std::fs::read_to_string(&record).unwrap();
+    write(
+        &record,
+        &format!("{listed}fig03_midspan_deflection_93.5kmh.png\n"),
     );
     let (code, _, stderr) = vbi(&["simulate", "--speed", "80", "--out", s(&out), "--force"]);
     assert_eq!(code, 0, "{stderr}");
@@ -307,7 +314,10 @@ fn force_replaces_the_whole_output_directory() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["envelope.csv", "history.csv", "summary.json"]);
+    assert_eq!(
+        names,
+        [".vbi-files", "envelope.csv", "history.csv", "summary.json"]
+    );
     let sum: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(sum["speed_kmh"], 80.0);
@@ -499,7 +509,8 @@ fn a_figure_that_cannot_be_written_is_an_io_error_not_a_numerical_one() {
         "[{\"name\": \"f\", \"title\": \"t\", \"x_label\": \"x\", \"y_label\": \"y\", \"kind\": \"line\"}]",
     );
     write(&figs.join("f.csv"), "series,x,y\na,0,0\na,1,1\n");
-    std::os::unix::fs::symlink("/dev/full", d.join("f.png")).unwrap();
+    // a non-empty directory where the drawing goes: the rename into place fails
+    std::fs::create_dir_all(d.join("f.png/x")).unwrap();
     let (code, _, stderr) = vbi(&["plot", s(&d)]);
     assert_eq!(code, 3, "{stderr}");
     assert!(

@@ -126,8 +126,29 @@ fn a_task_re_run_alone_gives_its_row_and_its_case_runs_in_simulate() {
             .unwrap();
     let row = &rows[1];
     assert_eq!(row.index, 52);
-    assert_eq!(s["y_maxmax_m"].as_f64(), row.outputs[0]);
-    assert_eq!(s["daf_moment"].as_f64(), row.outputs[3]);
+    // every quantity the row shares with summary.json is the same number (issue 25: the
+    // study's deck acceleration was the probes' raw peak, 13 % above the filtered one)
+    let names = study.output_columns();
+    let col = |n: &str| row.outputs[names.iter().position(|c| c == n).unwrap()];
+    for key in [
+        "y_maxmax_m",
+        "m_maxmax_n_m",
+        "daf_deflection",
+        "daf_moment",
+        "max_abs_acceleration_m_s2",
+    ] {
+        assert_eq!(s[key].as_f64(), col(key), "{key}");
+    }
+    let probes = s["probes"].as_array().unwrap();
+    let probe_peak = probes
+        .iter()
+        .map(|p| p["max_abs_acceleration_m_s2"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert_eq!(Some(probe_peak), col("max_abs_probe_acceleration_m_s2"));
+    for seat in ["driver", "passenger"] {
+        let a_w = s["comfort"][seat]["a_w_m_s2"].as_f64();
+        assert_eq!(a_w, col(&format!("a_w_{seat}_m_s2")), "{seat}");
+    }
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -172,7 +193,8 @@ fn rougher_roads_give_larger_amplification_acceleration_and_discomfort() {
     for out in [
         "daf_deflection",
         "daf_moment",
-        "peak_deck_acceleration_m_s2",
+        "max_abs_acceleration_m_s2",
+        "max_abs_probe_acceleration_m_s2",
         "a_w_driver_m_s2",
         "a_w_passenger_m_s2",
     ] {

@@ -24,6 +24,11 @@ fn stiff_deck() -> (Mesh, BridgeSystem) {
 }
 
 fn run(road: &Road, dt: f64, contact: ContactModel) -> RunResult {
+    run_with(road, dt, contact, None)
+}
+
+/// The same crossing by direct FE (`modes` = None) or fe-modal with the lowest `modes` modes.
+fn run_with(road: &Road, dt: f64, contact: ContactModel, modes: Option<usize>) -> RunResult {
     let (mesh, sys) = stiff_deck();
     let v = Vehicle::SprungMass(SprungMass {
         mass: M,
@@ -37,9 +42,24 @@ fn run(road: &Road, dt: f64, contact: ContactModel) -> RunResult {
         gravity: G,
         probes: vec![10.0],
         contact,
+        // the lowest mode of the stiff deck is 392 Hz: the deck acceleration is not studied
+        acceleration_cutoff: vbi::AccelerationCutoff::None,
         ..Default::default()
     };
-    simulate(&mesh, &sys, &v, road, &p).unwrap()
+    match modes {
+        None => simulate(&mesh, &sys, &v, road, &p).unwrap(),
+        Some(n) => {
+            let basis = vbi::ModalBridge::new(
+                &mesh,
+                &sys,
+                vbi::ModeSelection::Count(n),
+                vbi::ModalDamping::Projected,
+            )
+            .unwrap();
+            let traffic = vbi::Traffic::single(&v, p.direction);
+            vbi::simulate_fe_modal(&basis, &traffic, road, &p).unwrap()
+        }
+    }
 }
 
 /// A road that drops by `s` at x = 5 m down a straight ramp 1 cm long (1 ms at 10 m/s),
@@ -248,4 +268,57 @@ fn run_contact_is_read_from_the_case_and_a_bad_value_is_located() {
         e.contains("run.contact") && e.contains("bonded") && e.contains("unilateral"),
         "{e}"
     );
+}
+
+/// fe-modal shares direct FE's contact module and switching steps (`fe/flight.rs`): off the
+/// step it flies for the free-fall time too, and its take-offs and landings are direct FE's.
+#[test]
+fn fe_modal_flies_off_the_step_as_direct_fe_does() {
+    let s = 0.05;
+    let exact = (2.0 * (s - M * G / K) / G).sqrt();
+    let fe = run(&step_road(s), 1e-4, ContactModel::Unilateral);
+    let fm = run_with(&step_road(s), 1e-4, ContactModel::Unilateral, Some(6));
+    let (a, b) = (fe.airborne.as_ref().unwrap(), fm.airborne.as_ref().unwrap());
+    assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+    let flight = b[0].t_land.expect("it lands") - b[0].t_off;
+    assert!(
+        (flight - exact).abs() < 0.01 * exact,
+        "flight {flight} s, free fall {exact} s"
+    );
+    for (x, y) in a.iter().zip(b) {
+        // the deck deflects 1.6e-8 m: the two bridges' difference is far below a step
+        assert!((x.t_off - y.t_off).abs() < 1e-6, "{x:?} vs {y:?}");
+        // (the last flight is still in the air when the run ends, in both)
+        match (x.t_land, y.t_land) {
+            (Some(p), Some(q)) => {
+                assert!((p - q).abs() < 1e-6, "{x:?} vs {y:?}");
+                assert!(
+                    (x.landing_peak / y.landing_peak - 1.0).abs() < 1e-4,
+                    "{x:?} vs {y:?}"
+                );
+            }
+            (None, None) => {}
+            _ => panic!("{x:?} vs {y:?}"),
+        }
+    }
+    // bonded, it pulls on the road as direct FE's does
+    let bonded = run_with(&step_road(s), 1e-4, ContactModel::Bonded, Some(6));
+    assert!(bonded.contact_loss.is_some() && bonded.airborne.is_none());
+}
+
+/// Through the scenario (as `vbi simulate --method fe-modal` runs it): on the seed's smooth
+/// road the tyres stay pressed, so unilateral fe-modal is bonded fe-modal bit for bit.
+#[test]
+fn fe_modal_unilateral_on_a_smooth_road_is_bonded_bit_for_bit() {
+    let mut sc = samples::seed_scenario(None).unwrap();
+    let method = vbi::Method::FeModal {
+        modes: vbi::ModeSelection::Count(8),
+        damping: vbi::ModalDamping::Projected,
+    };
+    let bonded = sc.run_with(method).unwrap();
+    sc.params.contact = ContactModel::Unilateral;
+    let free = sc.run_with(method).unwrap();
+    assert_eq!(free.airborne.as_deref(), Some(&[][..]));
+    assert_eq!(bonded.contact_force, free.contact_force);
+    assert_eq!(bonded.max_abs_deflection, free.max_abs_deflection);
 }

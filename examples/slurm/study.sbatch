@@ -7,7 +7,8 @@
 #
 # A failed or pre-empted array task can be re-run alone (sbatch --array=K ...): it replaces its
 # own shard directory atomically. `--shard slurm` reads K and N from SLURM_ARRAY_TASK_ID,
-# SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT; keep the array contiguous (0-31 or 1-32).
+# SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_STEP and SLURM_ARRAY_TASK_COUNT; keep the array evenly
+# spaced (0-31, 1-32 or 0-62:2).
 #SBATCH --job-name=vbi-study
 #SBATCH --array=0-31
 #SBATCH --cpus-per-task=4

@@ -108,8 +108,10 @@ def test_errors_are_exceptions_with_the_clis_message():
     assert isinstance(e.value, ArithmeticError)
     with pytest.raises(vbi.TooLargeError, match="allow_large=True"):
         # the soft limit (without the cut-off's kept acceleration histories, which would pass
-        # the machine's memory and be refused outright)
-        vbi.simulate(seed.with_(run={"dt": 1e-7, "acceleration_cutoff_hz": "none"}))
+        # the machine's memory and be refused outright): 5.15e6 steps, about 5.5 GiB of
+        # histories estimated (185 MB measured at 2.6e5 steps, 1.6 times under the estimate);
+        # dt = 1e-7 is now refused outright, as it needs more than a 24 GiB machine has
+        vbi.simulate(seed.with_(run={"dt": 1e-6, "acceleration_cutoff_hz": "none"}))
     with pytest.raises(vbi.VbiIOError) as e:
         vbi.Case.from_file("/nonexistent/case.toml")
     assert isinstance(e.value, OSError) and e.value.errno == 2

@@ -34,7 +34,7 @@ def run_task(study: PathLike, index: int) -> Dict[str, Any]:
     """Run task ``index`` of the study file ``study``: one crossing. Returns its row of
     ``results.csv`` as a dict: ``task``, the varied keys as columns with their units
     (``run_speed_kmh``, ``vehicle_ms_kg``, ``road_seed``, …), and the outputs ``y_maxmax_m``,
-    ``m_maxmax_n_m``, ``daf_deflection``, ``daf_moment``, ``peak_deck_acceleration_m_s2``,
+    ``m_maxmax_n_m``, ``daf_deflection``, ``daf_moment``, ``max_abs_acceleration_m_s2``, ``max_abs_probe_acceleration_m_s2``,
     ``a_w_<seat>_m_s2`` and ``tyre_lift_off_t_s`` (None where the cell is empty), at full
     precision. Releases the GIL; picklable arguments and result, for Dask and process pools."""
     return _vbi.run_task(os.fspath(study), int(index))

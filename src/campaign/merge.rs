@@ -2,9 +2,11 @@
 //! task once), joined into one table in task order, and summarised in `statistics.json`, per
 //! speed when the speed is a grid key, with a figure of the DAF percentiles against speed.
 
-use crate::campaign::shard::LIFT_OFF;
+use crate::campaign::schema::{Schema, IDENTITY};
+use crate::campaign::shard::{Shard, LIFT_OFF};
 use crate::campaign::statistics::{summarize, Summary, CONFIDENCE, PERCENTILES};
 use crate::error::{Result, VbiError};
+use crate::input::read::read_input;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -27,11 +29,18 @@ fn bad(dir: &Path, m: impl Into<String>) -> VbiError {
 struct ShardDir {
     dir: PathBuf,
     manifest: serde_json::Value,
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
+    /// its shard K/N
+    shard: (u64, u64),
+    /// the rows with their line in results.csv and their task index
+    rows: Vec<(usize, u64, Vec<String>)>,
 }
 
-fn read_shard(dir: &Path) -> Result<ShardDir> {
+/// An error at `field` of a shard's manifest.
+fn bad_field(path: &Path, field: &str, m: String) -> VbiError {
+    VbiError::input(&path.display().to_string(), field, m)
+}
+
+fn read_manifest(dir: &Path) -> Result<serde_json::Value> {
     let mpath = dir.join("manifest.json");
     if !mpath.exists() {
         return Err(bad(
@@ -39,47 +48,149 @@ fn read_shard(dir: &Path) -> Result<ShardDir> {
             "no manifest.json: expected the --out directory of a finished `vbi study` shard",
         ));
     }
-    let text = crate::input::case::read_input(&mpath, "manifest")?;
+    let text = read_input(&mpath, "manifest")?;
     let manifest: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| bad(&mpath, format!("not a vbi manifest: {e}")))?;
-    if manifest["study_hash"].as_str().is_none() || manifest["tasks_total"].as_u64().is_none() {
+    if manifest["study_hash"].as_str().is_none() || manifest["tasks_total"].is_null() {
         return Err(bad(
             &mpath,
             "expected `study_hash` and `tasks_total`: not a `vbi study` manifest",
         ));
     }
+    Ok(manifest)
+}
+
+/// Read a shard's manifest and table and check both against the study `schema` (the first
+/// shard's manifest, `first`).
+fn read_shard(dir: &Path, first: Option<(&Schema, &ShardDir)>) -> Result<ShardDir> {
+    let mpath = dir.join("manifest.json");
+    let manifest = read_manifest(dir)?;
+    let field = |f: &str, m: String| bad_field(&mpath, f, m);
+    let own;
+    let schema = match first {
+        Some((s, _)) => s,
+        None => {
+            own = Schema::from_manifest(&manifest, &field)?;
+            &own
+        }
+    };
+    if let Some((_, f)) = first {
+        let (h, fh) = (&manifest["study_hash"], &f.manifest["study_hash"]);
+        if h != fh {
+            return Err(bad(dir, format!(
+                "belongs to another study (hash {h}, {}) than {} (hash {fh}, {}): merge shards of one study file",
+                manifest["study"], f.dir.display(), f.manifest["study"]
+            )));
+        }
+        if let Some(k) = IDENTITY.iter().find(|k| manifest[**k] != f.manifest[**k]) {
+            return Err(field(k, format!(
+                "= {}, but {} has {} under the same study hash: the manifest was edited; re-run this shard",
+                manifest[*k], f.dir.display(), f.manifest[*k]
+            )));
+        }
+    }
+    if manifest["complete"] != serde_json::Value::Bool(true) {
+        return Err(field(
+            "complete",
+            format!(
+                "= {}: expected true (a shard that finished): re-run this shard",
+                manifest["complete"]
+            ),
+        ));
+    }
+    let n = manifest["shard"]["n"].as_u64().filter(|&n| n >= 1);
+    let k = manifest["shard"]["k"].as_u64();
+    let (k, n) = match (k, n) {
+        (Some(k), Some(n)) if k < n => (k, n),
+        _ => {
+            return Err(field(
+                "shard",
+                format!(
+                    "= {}: expected {{ \"k\": K, \"n\": N }} with 0 <= K < N",
+                    manifest["shard"]
+                ),
+            ))
+        }
+    };
+    let rows = read_table(dir, schema)?;
+    let file = dir.join("results.csv").display().to_string();
+    let rows = rows
+        .into_iter()
+        .map(|(line, row)| {
+            let at = |col: &str, m: String| VbiError::Input {
+                file: file.clone(),
+                line: Some(line),
+                key: col.to_string(),
+                message: m,
+            };
+            Ok((line, schema.check_row(&row, (k, n), &at)?, row))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let expected = Shard { k, n }.count(schema.total);
+    if manifest["tasks"].as_u64() != Some(expected) || rows.len() as u64 != expected {
+        return Err(bad(dir, format!(
+            "results.csv has {} rows and manifest.json says `tasks` = {}, but shard {k}/{n} of {} tasks has {expected}: re-run this shard",
+            rows.len(), manifest["tasks"], schema.total
+        )));
+    }
+    Ok(ShardDir {
+        dir: dir.to_path_buf(),
+        manifest,
+        shard: (k, n),
+        rows,
+    })
+}
+
+/// A shard's `results.csv` (at most 64 MiB, like every input), its header checked against
+/// `schema`; rows with their line numbers.
+fn read_table(dir: &Path, schema: &Schema) -> Result<Vec<(usize, Vec<String>)>> {
     let rpath = dir.join("results.csv");
-    let mut r = csv::Reader::from_path(&rpath).map_err(|e| match e.into_kind() {
-        csv::ErrorKind::Io(io) => VbiError::io(&rpath, io),
-        other => bad(&rpath, format!("{other:?}")),
-    })?;
+    let name = rpath.display().to_string();
+    let text = read_input(&rpath, "results table")?;
+    let want = schema.header();
+    if text.trim().is_empty() {
+        return Err(bad(
+            &rpath,
+            format!(
+                "is empty: expected the header {} and the shard's rows: re-run this shard",
+                want.join(",")
+            ),
+        ));
+    }
+    let mut r = csv::Reader::from_reader(text.as_bytes());
     let header: Vec<String> = r
         .headers()
         .map_err(|e| bad(&rpath, e.to_string()))?
         .iter()
         .map(String::from)
         .collect();
-    let rows = r
-        .records()
+    if header != want {
+        return Err(VbiError::Input {
+            file: name,
+            line: Some(1),
+            key: String::new(),
+            message: format!(
+                "the header is {}: expected {} (the columns of its manifest)",
+                header.join(","),
+                want.join(",")
+            ),
+        });
+    }
+    r.records()
         .map(|rec| {
-            rec.map(|x| x.iter().map(String::from).collect())
-                .map_err(|e| bad(&rpath, e.to_string()))
+            let rec = rec.map_err(|e| bad(&rpath, e.to_string()))?;
+            let line = rec.position().map_or(0, |p| p.line() as usize);
+            Ok((line, rec.iter().map(String::from).collect()))
         })
-        .collect::<Result<Vec<Vec<String>>>>()?;
-    Ok(ShardDir {
-        dir: dir.to_path_buf(),
-        manifest,
-        header,
-        rows,
-    })
+        .collect()
 }
 
 /// A short list: "3, 10, 17 and 25 more".
-fn list(v: &[u64]) -> String {
+fn list(v: &[u64], more: u64) -> String {
     let shown: Vec<String> = v.iter().take(12).map(u64::to_string).collect();
-    match v.len() {
-        n if n > 12 => format!("{} and {} more", shown.join(", "), n - 12),
-        _ => shown.join(", "),
+    match more {
+        0 => shown.join(", "),
+        m => format!("{} and {m} more", shown.join(", ")),
     }
 }
 
@@ -94,102 +205,77 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
             return Err(bad(d, "is given twice: name each shard directory once"));
         }
     }
-    let shards = dirs
-        .iter()
-        .map(|d| read_shard(d))
-        .collect::<Result<Vec<_>>>()?;
-    let first = shards
-        .first()
-        .ok_or_else(|| VbiError::Usage("merge: no shard directories given".into()))?;
-    let hash = first.manifest["study_hash"].as_str().unwrap_or("");
-    let total = first.manifest["tasks_total"].as_u64().unwrap_or(0);
+    let Some(d0) = dirs.first() else {
+        return Err(VbiError::Usage("merge: no shard directories given".into()));
+    };
+    let first = read_shard(d0, None)?;
+    let mpath = d0.join("manifest.json");
+    let schema = Schema::from_manifest(&first.manifest, &|f, m| bad_field(&mpath, f, m))?;
+    let mut shards = vec![];
+    for d in &dirs[1..] {
+        shards.push(read_shard(d, Some((&schema, &first)))?);
+    }
+    shards.insert(0, first);
     let mut owner: BTreeMap<u64, usize> = BTreeMap::new();
     let mut rows: Vec<(u64, Vec<String>)> = Vec::new();
     for (s, sh) in shards.iter().enumerate() {
-        let h = sh.manifest["study_hash"].as_str().unwrap_or("");
-        if h != hash {
-            return Err(bad(&sh.dir, format!(
-                "belongs to another study (hash {h}, {}) than {} (hash {hash}, {}): merge shards of one study file",
-                sh.manifest["study"], first.dir.display(), first.manifest["study"]
-            )));
-        }
-        if sh.header != first.header {
-            return Err(bad(
-                &sh.dir,
-                format!(
-                    "results.csv has other columns than {}'s",
-                    first.dir.display()
-                ),
-            ));
-        }
-        for row in &sh.rows {
-            let i: u64 = row
-                .first()
-                .and_then(|c| c.parse().ok())
-                .filter(|&i| i < total)
-                .ok_or_else(|| {
-                    bad(
-                        &sh.dir,
-                        format!(
-                            "results.csv: task {:?} is not a task of this study (0 to {})",
-                            row.first(),
-                            total.saturating_sub(1)
-                        ),
-                    )
-                })?;
+        let file = sh.dir.join("results.csv").display().to_string();
+        for &(line, i, ref row) in &sh.rows {
             if let Some(&o) = owner.get(&i) {
-                return Err(bad(&sh.dir, format!(
+                return Err(VbiError::Input { file: file.clone(), line: Some(line), key: "task".into(), message: format!(
                     "task {i} is also in {}: each task must be in one shard only (were shards of two --shard K/N splits mixed?)",
                     shards[o].dir.display()
-                )));
+                )});
             }
             owner.insert(i, s);
             rows.push((i, row.clone()));
         }
     }
-    let missing: Vec<u64> = (0..total).filter(|i| !owner.contains_key(i)).collect();
-    if !missing.is_empty() {
+    rows.sort_by_key(|r| r.0);
+    if rows.len() as u64 != schema.total {
         return Err(VbiError::input(
             "",
             "",
-            missing_message(&shards, &missing, total),
+            missing_message(&shards, &rows, schema.total),
         ));
     }
-    rows.sort_by_key(|r| r.0);
+    let first = &shards[0];
     Ok(Merged {
         manifest: first.manifest.clone(),
-        header: first.header.clone(),
+        header: schema.header(),
         rows: rows.into_iter().map(|r| r.1).collect(),
         dirs: dirs.to_vec(),
     })
 }
 
-/// Which tasks are missing, and which shards when every shard is of the same N.
-fn missing_message(shards: &[ShardDir], missing: &[u64], total: u64) -> String {
-    let ns: Vec<u64> = shards
-        .iter()
-        .filter_map(|s| s.manifest["shard"]["n"].as_u64())
-        .collect();
+/// Which tasks are missing (`rows` in task order), and which shards when every shard is of
+/// the same N.
+fn missing_message(shards: &[ShardDir], rows: &[(u64, Vec<String>)], total: u64) -> String {
+    let count = total - rows.len() as u64;
+    // the first missing tasks, walking the gaps between the rows
+    let mut shown = Vec::new();
+    let mut next = 0u64;
+    for i in rows.iter().map(|r| r.0).chain([total]) {
+        shown.extend((next..i).take(12 - shown.len().min(12)));
+        next = i + 1;
+    }
     let mut m = format!(
-        "{} of {total} tasks missing (tasks {})",
-        missing.len(),
-        list(missing)
+        "{count} of {total} tasks missing (tasks {})",
+        list(&shown, count.saturating_sub(shown.len() as u64))
     );
-    if !ns.is_empty() && ns.iter().all(|&n| n == ns[0]) {
+    let ns: Vec<u64> = shards.iter().map(|s| s.shard.1).collect();
+    if ns.iter().all(|&n| n == ns[0]) {
         let n = ns[0];
-        let have: Vec<u64> = shards
-            .iter()
-            .filter_map(|s| s.manifest["shard"]["k"].as_u64())
-            .collect();
-        let gone: Vec<String> = (0..n)
+        let have: std::collections::BTreeSet<u64> = shards.iter().map(|s| s.shard.0).collect();
+        // the shards not given that hold tasks (N may exceed the task count)
+        let gone: Vec<String> = (0..n.min(total))
             .filter(|k| !have.contains(k))
+            .take(12)
             .map(|k| format!("{k}/{n}"))
             .collect();
         if !gone.is_empty() {
             m.push_str(&format!(": shard{} {} not given (run `vbi study STUDY --shard K/N` for {}, or add its directory)",
                 if gone.len() > 1 { "s" } else { "" }, gone.join(", "), if gone.len() > 1 { "them" } else { "it" }));
-        } else {
-            m.push_str(": every shard is given, but some are incomplete: re-run them");
         }
     }
     m
@@ -249,6 +335,7 @@ impl Merged {
             .collect();
         let lift = self.column(LIFT_OFF).unwrap_or_default();
         let seed = self.manifest["seed"].as_u64().unwrap_or(0);
+        // checked by the merge (10 to 100000)
         let b = self.manifest["bootstrap"].as_u64().unwrap_or(1000) as usize;
         let groups = self.groups();
         let jobs: Vec<(usize, usize)> = (0..groups.len())

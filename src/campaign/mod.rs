@@ -4,11 +4,14 @@
 //!
 //! - `spec`: the study file, `vary`: its varied keys;
 //! - `sample`: counter-based random streams and the distributions;
-//! - `shard`: running tasks and writing a shard's table and manifest;
+//! - `shard`: running tasks and writing a shard's table and manifest; `cost`: its budget;
+//! - `schema`: a manifest's study and the checks of a shard's rows against it;
 //! - `merge`: checking and joining shards, `statistics`: percentiles and bootstrap intervals.
 
+pub mod cost;
 pub mod merge;
 pub mod sample;
+pub mod schema;
 pub mod shard;
 pub mod spec;
 pub mod statistics;

@@ -36,8 +36,10 @@ impl Shard {
         Ok(Shard { k, n })
     }
 
-    /// From a Slurm job array: K = SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN (0 when unset),
-    /// N = SLURM_ARRAY_TASK_COUNT; `var` reads the environment.
+    /// From a Slurm job array `--array=MIN-MAX:STEP`: K = (SLURM_ARRAY_TASK_ID −
+    /// SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP (MIN 0 and STEP 1 when unset), N =
+    /// SLURM_ARRAY_TASK_COUNT; an array that is not evenly spaced (MAX ≠ MIN + (N − 1)·STEP,
+    /// e.g. `--array=1,3,10`) is refused. `var` reads the environment.
     pub fn from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Shard> {
         let read = |name: &str, need: bool| -> Result<Option<u64>> {
             match var(name) {
@@ -55,14 +57,34 @@ impl Shard {
         let id = read("SLURM_ARRAY_TASK_ID", true)?.unwrap_or(0);
         let count = read("SLURM_ARRAY_TASK_COUNT", true)?.unwrap_or(0);
         let min = read("SLURM_ARRAY_TASK_MIN", false)?.unwrap_or(0);
-        let k = id.checked_sub(min).ok_or_else(|| {
+        let step = read("SLURM_ARRAY_TASK_STEP", false)?.unwrap_or(1);
+        let max = read("SLURM_ARRAY_TASK_MAX", false)?;
+        let uneven = || {
+            VbiError::Usage(format!(
+                "--shard slurm: task {id} of an array of {count} tasks from {min} to {} by {step} is not evenly spaced: use --array=MIN-MAX or MIN-MAX:STEP, or give --shard K/N",
+                max.map_or("?".into(), |m| m.to_string())
+            ))
+        };
+        if step == 0 || count == 0 {
+            return Err(uneven());
+        }
+        let last = (count - 1)
+            .checked_mul(step)
+            .and_then(|s| s.checked_add(min));
+        if max.is_some_and(|m| Some(m) != last) {
+            return Err(uneven());
+        }
+        let off = id.checked_sub(min).ok_or_else(|| {
             VbiError::Usage(format!(
                 "--shard slurm: task id {id} is below the array's minimum {min}"
             ))
         })?;
-        Shard::parse(&format!("{k}/{count}")).map_err(|_| {
+        if off % step != 0 {
+            return Err(uneven());
+        }
+        Shard::parse(&format!("{}/{count}", off / step)).map_err(|_| {
             VbiError::Usage(format!(
-                "--shard slurm: task {id} (minimum {min}) of {count}: expected a contiguous array, e.g. --array=0-{}",
+                "--shard slurm: task {id} (minimum {min}, step {step}) of {count}: expected an array of {count} tasks, e.g. --array=0-{}",
                 count.saturating_sub(1)
             ))
         })
@@ -71,6 +93,14 @@ impl Shard {
     /// This shard's task indices out of `total`.
     pub fn tasks(&self, total: u64) -> impl Iterator<Item = u64> {
         (self.k..total).step_by(self.n as usize)
+    }
+
+    /// How many of `total` tasks are this shard's.
+    pub fn count(&self, total: u64) -> u64 {
+        match total.checked_sub(self.k) {
+            Some(r) if r > 0 => (r - 1) / self.n + 1,
+            _ => 0,
+        }
     }
 
     pub fn name(&self) -> String {
@@ -134,7 +164,10 @@ impl Study {
             "m_maxmax_n_m",
             "daf_deflection",
             "daf_moment",
-            "peak_deck_acceleration_m_s2",
+            // the names and numbers of `vbi simulate`'s summary.json: the deck envelope's
+            // peak and the largest of the probes' peaks, both after the run's cut-off
+            "max_abs_acceleration_m_s2",
+            "max_abs_probe_acceleration_m_s2",
         ]
         .map(String::from)
         .into();
@@ -198,18 +231,18 @@ impl Study {
         )
         .map_err(fail)?;
         let mx = crate::results::response::maxima(&res);
-        let peak_acc = res
-            .probe_acceleration
+        let probe_peak = res
+            .probe_max_abs_acceleration
             .iter()
-            .flatten()
-            .fold(0.0f64, |a, v| a.max(v.abs()));
+            .fold(0.0f64, |a, &v| a.max(v));
         let rated = crate::results::ride::ride_comfort(&res).unwrap_or_default();
         let mut outputs = vec![
             Some(mx.deflection.value),
             Some(mx.moment.value),
             (ys > 0.0).then(|| mx.deflection.value / ys),
             (ms > 0.0).then(|| mx.moment.value / ms),
-            (!res.probe_acceleration.is_empty()).then_some(peak_acc),
+            Some(res.max_acceleration().0),
+            (!res.probe_max_abs_acceleration.is_empty()).then_some(probe_peak),
         ];
         outputs.extend(
             self.comfort_names()
@@ -254,6 +287,7 @@ impl Study {
             "bootstrap": self.bootstrap,
             "group_by": self.speed_column(),
             "parameters": self.varied.iter().map(|v| v.column.clone()).collect::<Vec<_>>(),
+            "varied": self.varied.iter().map(crate::campaign::schema::describe).collect::<Vec<_>>(),
             "outputs": self.output_columns(),
             "statistics": self.statistic_columns(),
             "elapsed_s": elapsed_s,

@@ -3,7 +3,7 @@
 //! key a list, a range or a distribution. Errors follow the case file's conventions: file,
 //! line, key and the expected value.
 
-use crate::campaign::vary::{flatten, parse_varied, set};
+use crate::campaign::vary::{flatten, grid_digits, parse_varied, set, written_order};
 pub use crate::campaign::vary::{Values, Varied, MAX_TASKS};
 use crate::error::{Result, VbiError};
 use crate::input::case::{read_input, Case, CaseSource};
@@ -46,7 +46,7 @@ pub struct Study {
     pub method: Method,
     /// bootstrap resamples of the statistics
     pub bootstrap: usize,
-    /// grid keys first (in key order), then the random ones
+    /// grid keys first, then the random ones, each in the study file's order
     pub varied: Vec<Varied>,
     /// the base case as checked
     pub base: Case,
@@ -143,7 +143,15 @@ impl Study {
                 "missing or empty: expected at least one varied key, e.g. run.speed_kmh = { from = 40.0, to = 120.0, step = 10.0 }".into(),
             ));
         }
-        varied.sort_by_key(|v| matches!(v.values, Values::Random(_)));
+        // the file's order (the last grid key fastest), grid keys before random ones
+        let written = written_order(text);
+        let at = |k: &str| {
+            written
+                .iter()
+                .find(|w| w.0 == k)
+                .map_or(usize::MAX, |w| w.1)
+        };
+        varied.sort_by_key(|v| (matches!(v.values, Values::Random(_)), at(&v.key)));
         let mut study = Study {
             title: s.title.clone(),
             file,
@@ -197,7 +205,7 @@ impl Study {
 
     /// The values of the varied keys for task `index`, in the order of [`Study::varied`]: a
     /// pure function of (seed, index). Grid keys are the digits of `index / samples` in the
-    /// mixed radix of the grid sizes (the last key fastest).
+    /// mixed radix of the grid sizes (in the file's order, the last key fastest).
     pub fn params(&self, index: u64) -> Result<Vec<f64>> {
         if index >= self.tasks() {
             return Err(VbiError::Usage(format!(
@@ -205,14 +213,16 @@ impl Study {
                 self.tasks().saturating_sub(1)
             )));
         }
-        let mut rest = index / self.samples;
+        let grids: Vec<(usize, &Vec<f64>)> = (self.varied.iter().enumerate())
+            .filter_map(|(k, v)| match &v.values {
+                Values::Grid(g) => Some((k, g)),
+                Values::Random(_) => None,
+            })
+            .collect();
+        let sizes: Vec<u64> = grids.iter().map(|(_, g)| g.len() as u64).collect();
         let mut out = vec![0.0; self.varied.len()];
-        for (k, v) in self.varied.iter().enumerate().rev() {
-            if let Values::Grid(g) = &v.values {
-                let n = g.len() as u64;
-                out[k] = g[(rest % n) as usize];
-                rest /= n;
-            }
+        for ((k, g), d) in grids.iter().zip(grid_digits(&sizes, self.samples, index)) {
+            out[*k] = g[d as usize];
         }
         for (k, v) in self.varied.iter().enumerate() {
             if let Values::Random(b) = &v.values {
@@ -248,7 +258,7 @@ impl Study {
         self.case_with(&values, &format!("task {index}"))
     }
 
-    fn case_with(&self, values: &[f64], what: &str) -> Result<Case> {
+    pub(crate) fn case_with(&self, values: &[f64], what: &str) -> Result<Case> {
         let text = self.toml_with(values)?;
         Case::parse(&text, self.base.source.clone()).map_err(|e| self.relocate(e, values, what))
     }

@@ -59,6 +59,18 @@ pub fn unit_suffix(key: &str) -> &'static str {
     }
 }
 
+/// The value indices of a task's grid keys: the digits of `index / samples` in the mixed radix
+/// of the grid sizes `sizes`, in the keys' order (the last key fastest).
+pub fn grid_digits(sizes: &[u64], samples: u64, index: u64) -> Vec<u64> {
+    let mut rest = index / samples.max(1);
+    let mut d = vec![0; sizes.len()];
+    for (k, &n) in sizes.iter().enumerate().rev() {
+        d[k] = rest % n.max(1);
+        rest /= n.max(1);
+    }
+    d
+}
+
 /// Round a grid value to 12 significant digits (40 + 3·0.1 is 40.3, not 40.300000000000004).
 fn tidy(v: f64) -> f64 {
     format!("{v:.11e}").parse().unwrap_or(v)
@@ -88,6 +100,42 @@ pub(crate) fn flatten(
         }
     }
     Ok(())
+}
+
+/// Where each key of the `[vary]` table of study text `text` is written (byte offsets of the
+/// leaf keys, dotted as [`flatten`] names them), so the keys keep the file's order.
+pub(crate) fn written_order(text: &str) -> Vec<(String, usize)> {
+    use toml::de::{DeTable, DeValue};
+    fn walk(t: &DeTable, prefix: &str, out: &mut Vec<(String, usize)>) {
+        for (k, v) in t.iter() {
+            let name: &str = k.get_ref().as_ref();
+            let key = match prefix {
+                "" => name.to_string(),
+                p => format!("{p}.{name}"),
+            };
+            let leaf = |sub: &DeTable| {
+                sub.iter().any(|(k, _)| {
+                    ["distribution", "from", "to", "step", "count"].contains(&k.get_ref().as_ref())
+                })
+            };
+            match v.get_ref() {
+                DeValue::Table(sub) if !leaf(sub) => walk(sub, &key, out),
+                _ => out.push((key, k.span().start)),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(doc) = DeTable::parse(text) {
+        if let Some(DeValue::Table(vary)) = doc
+            .get_ref()
+            .iter()
+            .find(|(k, _)| k.get_ref().as_ref() == "vary")
+            .map(|(_, v)| v.get_ref())
+        {
+            walk(vary, "", &mut out);
+        }
+    }
+    out
 }
 
 /// Write `value` at the dotted `key` of `t`, creating tables on the way.
@@ -147,6 +195,12 @@ pub(crate) fn parse_varied(
         return Err(err(
             &at,
             format!("`{key}` is not a case key: expected a numeric key of [bridge], [vehicle], [road] or [run], e.g. vehicle.ms or run.speed_kmh"),
+        ));
+    }
+    if section == "vehicle" && get(base, "vehicle").is_none() && get(base, "vehicles").is_some() {
+        return Err(err(
+            &at,
+            "the base case has [[vehicles]], not one [vehicle], and a study varies the keys of a single [vehicle] only: vary a [bridge], [road] or [run] key, or give the base case one [vehicle]".into(),
         ));
     }
     let integer = match get(base, key) {

@@ -43,7 +43,7 @@ impl Args {
         let weighting: vbi::Weighting = weighting.parse()?;
         let h = comfort::read_history(file, column, time_column)?;
         if let Some(r) = &h.resampled {
-            eprintln!(
+            note!(
                 "warning: {}: the steps of `{time_column}` are not uniform ({} … {} s); \
                  resampled by linear interpolation at the median step {} s ({} → {} samples)",
                 file.display(),
@@ -70,7 +70,7 @@ impl Args {
                 "resampled": h.resampled,
                 "comfort": m,
             });
-            println!(
+            say!(
                 "{}",
                 serde_json::to_string_pretty(&doc).expect("JSON of plain data")
             );
@@ -81,46 +81,47 @@ impl Args {
         } else {
             "m/s"
         };
-        println!(
+        say!(
             "{}: `{column}`, weighting {weighting} (ISO 2631-1), {} samples at {} Hz",
             file.display(),
             h.values.len(),
             vbi::weighting::round_sig(m.sample_rate_hz)
         );
-        println!(
+        say!(
             "window        {:.6} … {:.6} s ({:.6} s)",
             m.from_s,
             m.to_s,
             m.duration_s()
         );
-        println!(
+        say!(
             "a_w           {:.6} {unit}²  (whole record {:.6} {unit}²)",
-            m.a_w_m_s2, m.a_w_whole_m_s2
+            m.a_w_m_s2,
+            m.a_w_whole_m_s2
         );
         match m.mtvv_m_s2 {
-            Some(v) => println!(
+            Some(v) => say!(
                 "MTVV          {v:.6} {unit}²  (largest {} s running r.m.s., linear integration)",
                 m.mtvv_tau_s
             ),
-            None => println!(
+            None => say!(
                 "MTVV          n/a (window shorter than the {} s running r.m.s.)",
                 m.mtvv_tau_s
             ),
         }
-        println!("VDV           {:.6} {unit}^1.75", m.vdv_m_s1_75);
+        say!("VDV           {:.6} {unit}^1.75", m.vdv_m_s1_75);
         match m.crest_factor {
-            Some(c) => println!("crest factor  {c:.3}  (peak {:.6} {unit}²)", m.peak_m_s2),
-            None => println!("crest factor  n/a (a_w = 0)"),
+            Some(c) => say!("crest factor  {c:.3}  (peak {:.6} {unit}²)", m.peak_m_s2),
+            None => say!("crest factor  n/a (a_w = 0)"),
         }
         match &m.reaction {
-            Some(r) => println!(
+            Some(r) => say!(
                 "reaction      {}  (ISO 2631-1 Annex C)",
                 r.iter().map(|b| b.label()).collect::<Vec<_>>().join(", ")
             ),
-            None => println!("reaction      n/a (Annex C is for translational acceleration)"),
+            None => say!("reaction      n/a (Annex C is for translational acceleration)"),
         }
         for n in m.notes() {
-            println!("note: {n}");
+            say!("note: {n}");
         }
         Ok(())
     }

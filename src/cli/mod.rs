@@ -114,8 +114,14 @@ pub fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            // --help and --version go to stdout, which may fail like any other line
+            match e.print() {
+                Err(w) if code == 0 && w.kind() != std::io::ErrorKind::BrokenPipe => {
+                    note!("error: {}", VbiError::write("<standard output>", w));
+                    return ExitCode::from(vbi::EXIT_WRITE as u8);
+                }
+                _ => return ExitCode::from(code),
+            }
         }
     };
     match run(cli.command) {
@@ -199,7 +205,7 @@ fn parse_method(
         &mut warnings,
     )?;
     for w in warnings {
-        eprintln!("warning: {w}");
+        note!("warning: {w}");
     }
     Ok(m)
 }

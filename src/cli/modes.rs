@@ -19,6 +19,9 @@ pub struct Args {
     /// replace existing --out / --shapes files
     #[arg(long)]
     force: bool,
+    /// run even when the estimated memory or time of the eigen-solve is beyond the limits
+    #[arg(long)]
+    allow_large: bool,
 }
 
 fn fmt_opt(v: Option<f64>, prec: usize) -> String {
@@ -33,6 +36,7 @@ impl Args {
             out,
             shapes,
             force,
+            allow_large,
         } = self;
         let params = ModeParams {
             count,
@@ -54,6 +58,10 @@ impl Args {
         }
         let model = BridgeModel::from_case(&case)?;
         let sys = model.assemble()?;
+        // Hermite beam elements (two DOFs a node) couple a DOF to the next three
+        let est = vbi::budget::eigen(sys.size(), count.min(sys.size()), 3);
+        let what = format!("{count} modes of {} DOFs", sys.size());
+        super::check_budget(est, &what, allow_large)?;
         let (modes, rows) = modes::frequency_table(&sys, &model.mesh, &params)?;
         say!(
             "{}: {} elements, {} DOFs",

@@ -1,9 +1,9 @@
 //! `vbi study`: run a shard of a study file's tasks, or merge shards (issue 19).
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use vbi::study::{Shard, Study};
-use vbi::{output, Result, VbiError};
+use vbi::{output, Result};
 
 /// Monte-Carlo and parameter studies: run one shard of a study file's crossings (`--shard K/N`,
 /// or `slurm`), or merge shards with `vbi study merge DIR... --out DIR`
@@ -16,7 +16,8 @@ pub struct Args {
     #[arg(required = true)]
     pub study: Option<PathBuf>,
     /// run the tasks with index ≡ K (mod N), 0 <= K < N; `slurm` takes K and N from
-    /// SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT
+    /// (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP and
+    /// SLURM_ARRAY_TASK_COUNT
     #[arg(long, default_value = "0/1")]
     pub shard: String,
     /// the shard's output directory: results.csv and manifest.json
@@ -57,15 +58,6 @@ pub enum Sub {
     },
 }
 
-/// A line on stdout; a closed pipe silences the rest, other failures are errors.
-fn say(line: std::fmt::Arguments) -> Result<()> {
-    let mut out = std::io::stdout().lock();
-    match out.write_fmt(line).and_then(|()| out.write_all(b"\n")) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        r => r.map_err(|e| VbiError::write("<standard output>", e)),
-    }
-}
-
 pub fn run(args: Args) -> Result<()> {
     match args.merge {
         Some(Sub::Merge {
@@ -82,32 +74,35 @@ fn run_shard(args: &Args) -> Result<()> {
     let path = args.study.as_ref().expect("clap requires the study file");
     let study = Study::load(path)?;
     if args.count {
-        return say(format_args!("{}", study.tasks()));
+        say!("{}", study.tasks());
+        return Ok(());
     }
     if let Some(i) = args.print_case {
-        return say(format_args!("{}", study.task_toml(i)?.trim_end()));
+        // the files it names made absolute: the printed case runs from any folder
+        let source = study.task_case(i)?.source;
+        let text = vbi::absolute_paths::with_absolute_paths(&study.task_toml(i)?, &source)?;
+        say!("{}", text.trim_end());
+        return Ok(());
     }
     let shard = if args.shard == "slurm" {
         Shard::from_slurm(|k| std::env::var(k).ok())?
     } else {
         Shard::parse(&args.shard)?
     };
-    let tasks = shard.tasks(study.tasks()).count();
-    // the budget: task 0's crossing, times the shard's tasks over the threads
+    let tasks = shard.count(study.tasks());
+    // the budget: task 0's crossing and the study's costliest values, over the shard's tasks
     let sc = vbi::Scenario::from_case(&study.task_case(0)?, None)?;
     for w in &sc.warnings {
-        eprintln!("warning: task 0: {w}");
+        note!("warning: task 0: {w}");
     }
-    let one = vbi::budget::crossing(&sc, study.method, false)?;
     let threads = rayon::current_num_threads() as f64;
-    let est = vbi::budget::Estimate {
-        steps: one.steps * tasks as f64,
-        memory: one.memory * threads,
-        output: 200.0 * tasks as f64,
-        seconds: one.seconds * tasks as f64 / threads,
+    let budget = study.shard_budget(shard, threads as usize)?;
+    let what = match budget.largest.as_slice() {
+        [] => "this shard".to_string(),
+        l => format!("this shard (its largest task has {})", l.join(", ")),
     };
-    if let Some(w) = est.check("this shard", args.allow_large)? {
-        eprintln!("warning: {w}");
+    if let Some(w) = budget.estimate.check(&what, args.allow_large)? {
+        note!("warning: {w}");
     }
     // a re-run of the same shard of the same study replaces its own output
     let own = std::fs::read(args.out.join("manifest.json"))
@@ -121,7 +116,7 @@ fn run_shard(args: &Args) -> Result<()> {
     let dir = output::OutputDir::create(&args.out, args.force || own, &study.input_files())?;
     let start = std::time::Instant::now();
     let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(tasks as u64);
+        let b = indicatif::ProgressBar::new(tasks);
         if let Ok(s) = indicatif::ProgressStyle::with_template(
             "{bar:40} {percent:>3}% {human_pos}/{human_len} tasks, {elapsed} (eta {eta})",
         ) {
@@ -141,7 +136,7 @@ fn run_shard(args: &Args) -> Result<()> {
         .iter()
         .filter(|r| r.outputs.last().is_some_and(|v| v.is_some()))
         .count();
-    say(format_args!(
+    say!(
         "{}: shard {} of {} tasks: {} crossings in {elapsed:.2} s ({:.1} ms each on {} threads); study hash {}",
         vbi::diagnostics::printable(study.title.as_deref().unwrap_or(&study.file)),
         shard.name(),
@@ -150,11 +145,12 @@ fn run_shard(args: &Args) -> Result<()> {
         1e3 * elapsed * threads / rows.len().max(1) as f64,
         threads,
         study.hash
-    ))?;
+    );
     if lift > 0 {
-        eprintln!("warning: a tyre would leave the road in {lift} of {} tasks (tyre_lift_off_t_s in results.csv): the model keeps it in contact, so those maxima are suspect", rows.len());
+        note!("warning: a tyre would leave the road in {lift} of {} tasks (tyre_lift_off_t_s in results.csv): the model keeps it in contact, so those maxima are suspect", rows.len());
     }
-    say(format_args!("wrote {}", args.out.display()))
+    say!("wrote {}", args.out.display());
+    Ok(())
 }
 
 fn merge(dirs: &[PathBuf], out: &std::path::Path, no_plots: bool, force: bool) -> Result<()> {
@@ -175,15 +171,15 @@ fn merge(dirs: &[PathBuf], out: &std::path::Path, no_plots: bool, force: bool) -
     };
     dir.commit()?;
     let all = &stats["all"]["outputs"];
-    say(format_args!(
+    say!(
         "merged {} shards: {} tasks of study {}",
         dirs.len(),
         merged.rows.len(),
         merged.manifest["study_hash"].as_str().unwrap_or("")
-    ))?;
+    );
     for out in ["daf_deflection", "daf_moment"] {
         let p = |k: &str| all[out][k]["value"].as_f64().unwrap_or(f64::NAN);
-        say(format_args!(
+        say!(
             "{out}: mean {:.4}, p50 {:.4}, p95 {:.4} [{:.4}, {:.4}], p99 {:.4}",
             all[out]["mean"].as_f64().unwrap_or(f64::NAN),
             p("p50"),
@@ -191,7 +187,8 @@ fn merge(dirs: &[PathBuf], out: &std::path::Path, no_plots: bool, force: bool) -
             all[out]["p95"]["ci_low"].as_f64().unwrap_or(f64::NAN),
             all[out]["p95"]["ci_high"].as_f64().unwrap_or(f64::NAN),
             p("p99")
-        ))?;
+        );
     }
-    say(format_args!("wrote {} ({figures} figures)", out.display()))
+    say!("wrote {} ({figures} figures)", out.display());
+    Ok(())
 }

@@ -136,7 +136,7 @@ impl Args {
                     .join(", ")
             };
             let (more, reused) = fig_runs;
-            println!(
+            say!(
                 "figures: histories at {} km/h, waterfalls at {} km/h (deflection), {} km/h (moment) and {} km/h; {more} more runs, {reused} reused from the grid",
                 list(&speeds.history),
                 speeds.critical_deflection,
@@ -263,7 +263,7 @@ fn warn_range_ends(d: &Critical, m: &Critical) {
                 RangeEnd::Lower => "--from",
                 RangeEnd::Upper => "--to",
             };
-            eprintln!(
+            note!(
                 "warning: the largest {what} is at the {} end of the range ({:.1} km/h): it bounds the critical speed rather than locating it; widen the range ({flag})",
                 e.name(),
                 c.speed_kmh

@@ -127,6 +127,29 @@ impl BandLdlt {
     }
 }
 
+/// Row i of a band LDLᵀ (`factorize`), rows 0 … i − 1 done with their pivots in `d`: L[i, j]
+/// into `rows` (column j of row i at slot b − (i − j)) and the pivot dᵢ returned, not
+/// stored; `v` is scratch of length b. Also the Sturm count's factor (`fe/modes/sturm.rs`).
+#[inline]
+pub(crate) fn ldlt_row(rows: &mut [f64], d: &[f64], v: &mut [f64], i: usize, b: usize) -> f64 {
+    let w = b + 1;
+    let lo = i.saturating_sub(b);
+    let at = |r: usize, j: usize| r * w + b + j - r;
+    for j in lo..i {
+        let mut s = rows[at(i, j)];
+        for k in lo..j {
+            s -= v[k - lo] * rows[at(j, k)];
+        }
+        v[j - lo] = s;
+        rows[at(i, j)] = s / d[j];
+    }
+    let mut di = rows[at(i, i)];
+    for j in lo..i {
+        di -= v[j - lo] * rows[at(i, j)];
+    }
+    di
+}
+
 /// Band LDLᵀ in place, row by row (GVL Alg. 4.1.2, row-oriented, restricted to the band):
 /// with vⱼ = L[i, j] dⱼ,  vⱼ = A[i, j] − Σₖ<ⱼ vₖ L[j, k],  L[i, j] = vⱼ / dⱼ,
 /// dᵢ = A[i, i] − Σⱼ vⱼ L[i, j]. Costs n b² multiply-adds.
@@ -134,22 +157,9 @@ fn factorize(rows: &mut [f64], n: usize, b: usize) -> Result<(), FactorError> {
     let w = b + 1;
     let mut d = vec![0.0; n];
     let mut v = vec![0.0; b];
+    let at = |r: usize, j: usize| r * w + b + j - r;
     for i in 0..n {
-        let lo = i.saturating_sub(b);
-        // column j of row i sits at slot b − (i − j)
-        let at = |r: usize, j: usize| r * w + b + j - r;
-        for j in lo..i {
-            let mut s = rows[at(i, j)];
-            for k in lo..j {
-                s -= v[k - lo] * rows[at(j, k)];
-            }
-            v[j - lo] = s;
-            rows[at(i, j)] = s / d[j];
-        }
-        let mut di = rows[at(i, i)];
-        for j in lo..i {
-            di -= v[j - lo] * rows[at(i, j)];
-        }
+        let di = ldlt_row(rows, &d, &mut v, i, b);
         if di.is_infinite() {
             return Err(FactorError::NonFinite { dof: i });
         }

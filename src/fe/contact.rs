@@ -3,6 +3,7 @@
 
 use crate::fe::assembly::DofMap;
 use crate::fe::element::Element;
+use crate::model::contact_kinematics::{Coupling, Field, Shape};
 use crate::model::mesh::Mesh;
 
 /// An axle's contact point on the bridge at one instant.
@@ -31,6 +32,40 @@ impl ContactPoint {
             dn: sh.dn,
             ddn: sh.ddn,
         })
+    }
+
+    /// The shape vector N, N' or N''.
+    #[inline]
+    pub fn shape(&self, s: Shape) -> &[f64; 4] {
+        match s {
+            Shape::N => &self.n,
+            Shape::D => &self.dn,
+            Shape::Dd => &self.ddn,
+        }
+    }
+
+    /// The reader of `model/contact_kinematics.rs`: ⟨s, u⟩ of the padded fields y, ẏ, ÿ.
+    #[inline]
+    pub fn reader<'r>(
+        &'r self,
+        y: &'r [f64],
+        yd: &'r [f64],
+        ydd: &'r [f64],
+    ) -> impl Fn(Shape, Field) -> f64 + 'r {
+        move |s, f| {
+            let u = match f {
+                Field::Y => y,
+                Field::Yd => yd,
+                Field::Ydd => ydd,
+            };
+            self.dot(self.shape(s), u)
+        }
+    }
+
+    /// The element vector of a coupling's hₐ.
+    #[inline]
+    pub fn combine(&self, h: &Coupling) -> [f64; 4] {
+        [0, 1, 2, 3].map(|k| h.at(self.n[k], self.dn[k], self.ddn[k]))
     }
 
     /// Σ vₖ u[dofₖ] for one of the shape vectors and a padded global vector `u`.

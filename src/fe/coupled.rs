@@ -4,10 +4,12 @@
 
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::{describe_dof, BridgeSystem};
+use crate::fe::flight::Flight;
 use crate::fe::newmark::Newmark;
 use crate::fe::prepared::PreparedBridge;
 use crate::fe::probe::FeSampler;
 use crate::fe::stepper::Stepper;
+use crate::fe::time_loop::{self, Solver};
 use crate::model::mesh::Mesh;
 use crate::model::road::Road;
 use crate::model::run_params::RunParams;
@@ -51,58 +53,63 @@ pub fn simulate_prepared(
 ) -> Result<RunResult> {
     let mesh = prep.mesh;
     let (t_exit, steps) = check(mesh, traffic, params)?;
-    let mut stepper = Stepper::new(prep, traffic, road, params)?;
-    let mut sampler = FeSampler::new(mesh, prep.sys, params)?;
+    let stepper = Stepper::new(prep, traffic, road, params)?;
+    let sampler = FeSampler::new(mesh, prep.sys, params)?;
     let n_snap = steps
         .checked_div(params.snapshot_every)
         .map_or(0, |k| k + 1);
     let mut rec = Recorder::new(params, traffic, &sampler.points, steps, n_snap, t_exit);
-    if params.record_energy {
-        // the bridge starts at rest
-        rec.energy(0.0);
-    }
-    record(prep, &stepper, &mut sampler, &mut rec, 0)?;
-    for step in 1..=steps {
-        crate::progress::step(step);
-        stepper.step(step)?;
-        let t = step as f64 * params.dt;
-        for a in 0..stepper.forces.len() {
-            rec.contact_force(a, t, stepper.axle_x(t, a), stepper.forces[a]);
-        }
-        if let Some(fl) = &stepper.flight {
-            for (a, &te) in fl.event_t.iter().enumerate() {
-                if !te.is_nan() {
-                    rec.contact_event(a, te, stepper.axle_x(te, a), fl.airborne[a]);
-                }
-            }
-            rec.landing_forces(&stepper.forces);
-        }
-        if params.record_energy {
-            rec.energy(stepper.energy());
-        }
-        record(prep, &stepper, &mut sampler, &mut rec, step)?;
-    }
+    let mut run = FeRun {
+        prep,
+        stepper,
+        sampler,
+    };
+    time_loop::run(&mut run, &mut rec, params, steps)?;
     Ok(rec.finish())
 }
 
-/// Keep one instant; a non-finite field names the first DOF that is no longer finite.
-fn record(
-    prep: &PreparedBridge<'_>,
-    s: &Stepper<'_>,
-    sampler: &mut FeSampler,
-    rec: &mut Recorder,
-    step: usize,
-) -> Result<()> {
-    let t = step as f64 * prep.nm.dt;
-    sampler.sample(rec, &s.y, &s.yd, &s.ydd, &s.loads);
-    let sample = VehicleSample {
-        z: &s.z,
-        zd: &s.zd,
-        zdd: &s.zdd,
-        forces: &s.forces,
-    };
-    rec.record(step, t, s.front_x(t), sample)
-        .map_err(|i| nonfinite(prep, s, rec, i, step, t))
+/// Direct FE as the time loop's solver: the stepper and the probes reading its field.
+struct FeRun<'a> {
+    prep: &'a PreparedBridge<'a>,
+    stepper: Stepper<'a>,
+    sampler: FeSampler,
+}
+
+impl Solver for FeRun<'_> {
+    fn step(&mut self, step: usize) -> Result<()> {
+        self.stepper.step(step)
+    }
+
+    fn forces(&self) -> &[f64] {
+        &self.stepper.forces
+    }
+
+    fn axle_x(&self, t: f64, a: usize) -> f64 {
+        self.stepper.axle_x(t, a)
+    }
+
+    fn flight(&self) -> Option<&Flight> {
+        self.stepper.flight.as_ref()
+    }
+
+    fn energy(&mut self) -> f64 {
+        self.stepper.energy()
+    }
+
+    /// Keep one instant; a non-finite field names the first DOF that is no longer finite.
+    fn record(&mut self, rec: &mut Recorder, step: usize) -> Result<()> {
+        let (prep, s) = (self.prep, &self.stepper);
+        let t = step as f64 * prep.nm.dt;
+        self.sampler.sample(rec, &s.y, &s.yd, &s.ydd, &s.loads);
+        let sample = VehicleSample {
+            z: &s.z,
+            zd: &s.zd,
+            zdd: &s.zdd,
+            forces: &s.forces,
+        };
+        rec.record(step, t, s.front_x(t), sample)
+            .map_err(|i| nonfinite(prep, s, rec, i, step, t))
+    }
 }
 
 /// The error of a state that became non-finite at `step`: the first such DOF, bridge first,

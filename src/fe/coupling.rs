@@ -1,48 +1,15 @@
 //! The contact coupling of one Newmark step (see `stepper.rs`): Woodbury on the contact
 //! terms, a Schur complement on the vehicle's constant effective matrix, and the m × m solve
-//! that ties them; and the consistent initial bridge acceleration.
+//! that ties them (`dense_lu.rs`); and the consistent initial bridge acceleration.
 
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::contact::ContactPoint;
+use crate::fe::dense_lu;
 use crate::fe::factor::factor_bridge;
 use crate::model::mesh::Mesh;
 use crate::model::vehicle::{Contact, VehicleSystem};
 use nalgebra::DMatrix;
-
-/// Solve the m × m system `a x = b` in place by Gaussian elimination with partial pivoting
-/// (m is the number of axles on the bridge; no allocation).
-pub fn small_solve(a: &mut [f64], b: &mut [f64], m: usize, stride: usize) -> bool {
-    for c in 0..m {
-        let p = (c..m)
-            .max_by(|&i, &j| a[i * stride + c].abs().total_cmp(&a[j * stride + c].abs()))
-            .unwrap_or(c);
-        if a[p * stride + c] == 0.0 || !a[p * stride + c].is_finite() {
-            return false;
-        }
-        if p != c {
-            for k in 0..m {
-                a.swap(p * stride + k, c * stride + k);
-            }
-            b.swap(p, c);
-        }
-        for r in c + 1..m {
-            let f = a[r * stride + c] / a[c * stride + c];
-            for k in c..m {
-                a[r * stride + k] -= f * a[c * stride + k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    for c in (0..m).rev() {
-        let mut s = b[c];
-        for k in c + 1..m {
-            s -= a[c * stride + k] * b[k];
-        }
-        b[c] = s / a[c * stride + c];
-    }
-    true
-}
 
 /// Consistent initial bridge acceleration: M ÿ₀ = F₀ with the bridge at rest and the vehicle in
 /// static equilibrium. F₀ is zero unless an axle stands on a free DOF at t = 0 (e.g. a vehicle
@@ -101,7 +68,7 @@ pub fn initial_acceleration(
                 a[i * m + j] = c.dot(&c.n, &padded) + if i == j { 1.0 / rigid[i].1 } else { 0.0 };
             }
         }
-        if !small_solve(&mut a, &mut b, m, m) {
+        if !dense_lu::factor_solve(&mut a, &mut b, &mut vec![0; m], m, m) {
             return Err(VbiError::Numerical(
                 "singular initial contact system".into(),
             ));
@@ -146,6 +113,7 @@ pub struct ContactTerms {
     smat: Vec<f64>,
     small: Vec<f64>,
     svec: Vec<f64>,
+    swaps: Vec<usize>,
 }
 
 impl ContactTerms {
@@ -170,6 +138,7 @@ impl ContactTerms {
             smat: vec![0.0; na * na],
             small: vec![0.0; na * na],
             svec: vec![0.0; na],
+            swaps: vec![0; na],
         }
     }
 
@@ -250,7 +219,7 @@ impl ContactTerms {
             self.svec[i] = rhs;
         }
         self.small[..na * na].copy_from_slice(&self.smat[..na * na]);
-        if !small_solve(&mut self.small, &mut self.svec, m, na) {
+        if !dense_lu::factor_solve(&mut self.small, &mut self.svec, &mut self.swaps, m, na) {
             return false;
         }
         for (l, &c) in self.active.iter().enumerate() {

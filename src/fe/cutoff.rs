@@ -32,7 +32,12 @@ pub fn frequencies(mesh: &Mesh, sys: &BridgeSystem, count: usize) -> Result<Vec<
         count,
         ..Default::default()
     };
-    let m = solve(sys, mesh, &params)?;
+    let m = solve(sys, mesh, &params).map_err(|e| match e {
+        VbiError::Numerical(m) => VbiError::Numerical(format!(
+            "the deck-acceleration cut-off ({KEY}) needs the bridge's lowest {count} frequencies: {m}; set {KEY} = \"none\" (no cut-off) or a number in Hz (which needs f1 only)"
+        )),
+        other => other,
+    })?;
     let hz: Vec<f64> = (0..m.omega2.len()).map(|k| m.frequency_hz(k)).collect();
     if let Ok(mut last) = LAST.lock() {
         *last = Some((key, hz.clone()));
@@ -101,7 +106,10 @@ pub fn resolve_on(cutoff: AccelerationCutoff, lowest_hz: &[f64]) -> Result<Optio
                 return Err(VbiError::input(
                     "",
                     KEY,
-                    format!("= {hz}: expected a frequency > 0 in Hz, \"en1991-2\" or \"none\""),
+                    format!(
+                        "= {}: expected a frequency > 0 in Hz, \"en1991-2\" or \"none\"",
+                        crate::number_text::num(hz)
+                    ),
                 ));
             }
             let f1 = lowest_hz[0];

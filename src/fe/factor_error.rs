@@ -56,6 +56,8 @@ impl FactorError {
                 s.mass,
                 s.damping
             )
+        } else if let Some(shear) = mesh.shear_limited() {
+            shear
         } else {
             let (lo, hi) = mesh
                 .sections

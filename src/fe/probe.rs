@@ -7,6 +7,7 @@ use crate::fe::element::Element;
 use crate::fe::recovery::{PointLoad, Recovery};
 use crate::model::mesh::Mesh;
 use crate::model::run_params::RunParams;
+use crate::number_text::num;
 use crate::results::recorder::{ProbeSample, Recorder};
 
 /// One element's share of a probe reading: padded DOFs, N for w, −EI N''/count for M,
@@ -31,7 +32,8 @@ impl Probe {
                         "",
                         "run.probes",
                         format!(
-                            "probe at {x} m is off the bridge ({} m to {} m)",
+                            "probe at {} m is off the bridge ({} m to {} m)",
+                            num(x),
                             mesh.start(),
                             mesh.end()
                         ),

@@ -67,17 +67,21 @@ impl<'a> StaticSolver<'a> {
                 "static solve: the supports leave a rigid-body mode free: {mode}"
             )));
         }
+        // the one refusal of fine meshes, monotone in the element count (`Mesh::too_fine`)
+        if let Some(m) = mesh.too_fine() {
+            return Err(VbiError::Numerical(m));
+        }
+        // a failure below that is named by its cause: a Timoshenko shear rigidity far too
+        // small, else the factor's own explanation
+        let shear = |other: VbiError| match mesh.shear_limited() {
+            Some(m) => VbiError::Numerical(m),
+            None => other,
+        };
         let factor = SpdFactor::new(sys, &sys.k).map_err(|e| {
-            // a fine enough mesh loses positive definiteness to round-off alone
-            let estimate = estimated_contraction(mesh);
-            if estimate > 0.1 * MAX_CONTRACTION {
-                VbiError::Numerical(conditioning_limit(mesh, estimate))
-            } else {
-                VbiError::Numerical(format!(
-                    "static solve: K is singular or indefinite {}",
-                    e.explain(mesh, sys)
-                ))
-            }
+            shear(VbiError::Numerical(format!(
+                "static solve: K is singular or indefinite {}",
+                e.explain(mesh, sys)
+            )))
         })?;
         let n = sys.size();
         let mut s = StaticSolver {
@@ -97,7 +101,8 @@ impl<'a> StaticSolver<'a> {
         let mut refined = plain.clone();
         // the contraction is not known yet: refine as far as it goes
         s.contraction = 0.5;
-        s.refine(&f, &mut refined, REFINE_TOLERANCE)?;
+        s.refine(&f, &mut refined, REFINE_TOLERANCE)
+            .map_err(shear)?;
         let norm = max_abs(&refined);
         s.contraction = if norm > 0.0 {
             plain
@@ -109,8 +114,12 @@ impl<'a> StaticSolver<'a> {
         } else {
             0.0
         };
+        // a measured contraction scatters with the rounding: it names a cause, it does not
+        // decide whether a mesh runs
         if s.contraction > MAX_CONTRACTION {
-            return Err(VbiError::Numerical(conditioning_limit(mesh, s.contraction)));
+            if let Some(m) = mesh.shear_limited() {
+                return Err(VbiError::Numerical(m));
+            }
         }
         Ok(s)
     }
@@ -152,10 +161,12 @@ impl<'a> StaticSolver<'a> {
                 if step <= 1e-11 * norm {
                     return Ok(k + 1);
                 }
-                return Err(VbiError::Numerical(conditioning_limit(
-                    self.mesh,
-                    step / last,
-                )));
+                // named by its cause: a Timoshenko shear rigidity far too small, else h
+                return Err(VbiError::Numerical(
+                    self.mesh
+                        .shear_limited()
+                        .unwrap_or_else(|| conditioning_limit(self.mesh, step / last)),
+                ));
             }
             last = step;
         }

@@ -12,14 +12,17 @@ use crate::error::{Result, VbiError};
 use crate::fe::contact::ContactPoint;
 use crate::fe::coupling::{initial_acceleration, ContactTerms};
 use crate::fe::factor::SpdFactor;
-use crate::fe::flight::{Flight, MAX_SWITCHES};
+use crate::fe::flight::{step_switching, Flight, Switching};
 use crate::fe::newmark::Newmark;
 use crate::fe::prepared::PreparedBridge;
 use crate::fe::recovery::PointLoad;
-use crate::model::road::{ground_force, ground_load, Road, RoadValue};
+use crate::model::contact_kinematics::{
+    airborne_load, compression, force, no_bridge, step_terms, AxleMotion,
+};
+use crate::model::road::Road;
 use crate::model::run_params::{ContactModel, RunParams};
 use crate::model::traffic::Traffic;
-use crate::model::vehicle::{Contact, VehicleSystem};
+use crate::model::vehicle::VehicleSystem;
 use nalgebra::DMatrix;
 
 /// The state of a crossing and the scratch of its steps.
@@ -57,7 +60,8 @@ pub struct Stepper<'a> {
     rv: Vec<f64>,
     z0: Vec<f64>,
     terms: ContactTerms,
-    road_v: Vec<RoadValue>,
+    /// each axle's motion at the step (where, how fast, the road under it)
+    motion: Vec<AxleMotion>,
     y0: Vec<f64>,
     dy: Vec<f64>,
     kx: Vec<f64>,
@@ -122,7 +126,7 @@ impl<'a> Stepper<'a> {
             rv: vec![0.0; nv],
             z0: vec![0.0; nv],
             terms: ContactTerms::new(vehicle),
-            road_v: vec![[0.0; 3]; na],
+            motion: vec![AxleMotion::default(); na],
             y0: vec![0.0; n + 1],
             dy: vec![0.0; n + 1],
             kx: vec![0.0; n],
@@ -133,7 +137,7 @@ impl<'a> Stepper<'a> {
             gap: vec![0.0; na],
         };
         if params.contact == ContactModel::Unilateral {
-            s.flight = Some(Flight::new(vehicle, &s.av, &s.av_inv, nm.a1, n));
+            s.flight = Some(Flight::new(vehicle, &s.av, &s.av_inv, nm.a1, n + 1));
         }
         let x_start: Vec<f64> = (0..na).map(|a| s.axle_x(0.0, a)).collect();
         initial_acceleration(mesh, sys, vehicle, |a| x_start[a], &mut s.ydd)?;
@@ -165,36 +169,11 @@ impl<'a> Stepper<'a> {
     /// contact a step in which a tyre leaves or meets the road is taken again with the new
     /// contact set (`flight.rs`).
     pub fn step(&mut self, step: usize) -> Result<()> {
-        let Some(mut fl) = self.flight.take() else {
-            return self.advance(step);
-        };
-        let t = step as f64 * self.params.dt;
-        fl.save([&self.y, &self.yd, &self.ydd, &self.z, &self.zd, &self.zdd]);
-        let mut out = Ok(());
-        for _ in 0..=MAX_SWITCHES {
-            self.flight = Some(fl);
-            out = self.advance(step);
-            fl = self.flight.take().expect("put back above");
-            if out.is_err() || !fl.check(t, self.params.dt, &self.forces, &self.gap) {
-                break;
-            }
-            fl.restore([
-                &mut self.y,
-                &mut self.yd,
-                &mut self.ydd,
-                &mut self.z,
-                &mut self.zd,
-                &mut self.zdd,
-            ]);
-            fl.matrices(&mut self.av, &mut self.av_inv);
-        }
-        fl.accept(&self.forces, &self.gap);
-        self.flight = Some(fl);
-        out
+        step_switching(self, step, self.params.dt)
     }
 
     /// One Newmark step with the current contact set.
-    fn advance(&mut self, step: usize) -> Result<()> {
+    fn trial(&mut self, step: usize) -> Result<()> {
         let t = step as f64 * self.params.dt;
         let singular = || {
             VbiError::Numerical(format!(
@@ -240,7 +219,7 @@ impl<'a> Stepper<'a> {
             &mut self.ydd[..n],
         );
         nm.correct(&self.z, &self.zds, &self.zdds, &mut self.zd, &mut self.zdd);
-        self.contact_forces(t);
+        self.contact_forces();
         Ok(())
     }
 
@@ -281,79 +260,63 @@ impl<'a> Stepper<'a> {
         }
     }
 
-    /// Each axle's contact point and terms at t: hₐ, κₐ, its known load on the bridge and its
-    /// known force on the vehicle.
+    /// Each axle's contact point and terms at t (`model/contact_kinematics.rs`): hₐ, κₐ, its
+    /// known load on the bridge and its known force on the vehicle.
     fn contact_terms(&mut self, t: f64) {
         let (mesh, sys, p, nm, n) = (self.prep.mesh, self.prep.sys, self.params, self.nm, self.n);
-        let (x0, deck, x_end) = (mesh.start(), mesh.length(), mesh.end());
         let tm = &mut self.terms;
         tm.active.clear();
         for (a, ax) in self.vehicle.axles.iter().enumerate() {
-            let pl = self.traffic.placement(a);
-            let x = pl.position(p, x0, x_end, t, ax.offset);
-            // velocity and acceleration along +x (eqs. 3–4 differentiate along the deck)
-            let (v, acc) = (pl.velocity_x(p, t), pl.acceleration_x(p));
-            let conv = if p.convective { v } else { 0.0 };
-            let cp = ContactPoint::at(mesh, &sys.dofs, x);
+            let m = AxleMotion::at(self.traffic, p, self.road, (mesh.start(), mesh.end()), t, a);
+            let cp = if m.on_deck {
+                ContactPoint::at(mesh, &sys.dofs, m.x)
+            } else {
+                None
+            };
             tm.on[a] = cp;
-            self.road_v[a] = self.road.at(x - x0, deck);
+            self.motion[a] = m;
             tm.kappa[a] = 0.0;
-            if let (Some(fl), Contact::Tyre { dof, damping, .. }) = (&self.flight, ax.contact) {
-                if fl.airborne[a] {
-                    // no tyre force: take its dashpot out of −C_v ż* and its static load off
-                    self.rv[dof] += damping * self.zds[dof] - ax.static_load;
-                    continue;
-                }
-            }
-            let Some(c) = cp else {
-                if let Some((dof, q)) = ground_load(&ax.contact, &self.road_v[a], v) {
+            if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+                if let Some((dof, q)) = airborne_load(ax, &self.zds) {
                     self.rv[dof] += q;
                 }
                 continue;
+            }
+            let (yds, ydds) = (&self.yds, &self.ydds);
+            let st = match &cp {
+                Some(c) => step_terms(
+                    ax,
+                    &m,
+                    (nm.a0, nm.a1),
+                    c.reader(&self.y, yds, ydds),
+                    &self.zds,
+                ),
+                None => step_terms(
+                    ax,
+                    &AxleMotion {
+                        on_deck: false,
+                        ..m
+                    },
+                    (nm.a0, nm.a1),
+                    no_bridge,
+                    &self.zds,
+                ),
             };
-            let [r, r1, r2] = self.road_v[a];
-            // load on the bridge = −nₐ (Pₐ + extra); extra collects the known part of eqs. 2–4
-            let extra = match ax.contact {
-                Contact::Force => {
-                    tm.h[a] = [0.0; 4];
-                    0.0
-                }
-                Contact::Rigid { mass } => {
-                    // ẅ = nᵀÿ + 2v n'ᵀẏ + (v² n'' + a n')ᵀ y + v² r'' + a r'   (seed eq. 4)
-                    let (cv, ca) = (conv, if p.convective { acc } else { 0.0 });
-                    for k in 0..4 {
-                        tm.h[a][k] = mass
-                            * (nm.a0 * c.n[k]
-                                + 2.0 * cv * nm.a1 * c.dn[k]
-                                + (cv * cv * c.ddn[k] + ca * c.dn[k]));
-                    }
-                    tm.active.push(a);
-                    mass * (c.dot(&c.n, &self.ydds)
-                        + 2.0 * cv * c.dot(&c.dn, &self.yds)
-                        + v * v * r2
-                        + acc * r1)
-                }
-                Contact::Tyre {
-                    dof,
-                    stiffness: kt,
-                    damping: ct,
-                } => {
-                    // tyre force kt (w − z_j) + ct (ẇ − ż_j), w = nᵀy + r (eq. 2),
-                    // ẇ = nᵀẏ + v n'ᵀy + v r' (eq. 3; the seed's eq. 18 prints y for ẏ here)
-                    for k in 0..4 {
-                        tm.h[a][k] = kt * c.n[k] + ct * (nm.a1 * c.n[k] + conv * c.dn[k]);
-                    }
-                    tm.kappa[a] = kt + ct * nm.a1;
-                    let q = kt * r + ct * (c.dot(&c.n, &self.yds) + v * r1);
-                    self.rv[dof] += q;
-                    tm.active.push(a);
-                    q - ct * self.zds[dof]
-                }
+            if let Some((dof, q)) = st.vehicle {
+                self.rv[dof] += q;
+            }
+            let Some(c) = cp else {
+                continue;
             };
-            let pa = ax.static_load + extra;
+            tm.h[a] = c.combine(&st.coupling);
+            tm.kappa[a] = st.kappa;
+            if st.coupled() {
+                tm.active.push(a);
+            }
+            // load on the bridge = −nₐ (Pₐ + extra)
             for k in 0..4 {
                 if c.dofs[k] < n {
-                    self.rb[c.dofs[k]] -= c.n[k] * pa;
+                    self.rb[c.dofs[k]] -= c.n[k] * st.load;
                 }
             }
         }
@@ -422,49 +385,23 @@ impl<'a> Stepper<'a> {
     }
 
     /// The contact forces (compressive positive) and their point loads from the new state.
-    fn contact_forces(&mut self, t: f64) {
-        let p = self.params;
+    fn contact_forces(&mut self) {
         let (y, yd, ydd, z, zd) = (&self.y, &self.yd, &self.ydd, &self.z, &self.zd);
         for (a, ax) in self.vehicle.axles.iter().enumerate() {
-            let pl = self.traffic.placement(a);
-            let (v, acc) = (pl.velocity_x(p, t), pl.acceleration_x(p));
-            let conv = if p.convective { v } else { 0.0 };
-            let [r, r1, r2] = self.road_v[a];
-            if let (Some(fl), Contact::Tyre { dof, stiffness, .. }) = (&self.flight, ax.contact) {
-                if fl.airborne[a] {
-                    let w = self.terms.on[a].map_or(r, |c| c.dot(&c.n, y) + r);
-                    self.gap[a] = ax.static_load + stiffness * (w - z[dof]);
-                    self.forces[a] = 0.0;
-                    continue;
-                }
-            }
-            self.forces[a] = ax.static_load
-                + match (ax.contact, self.terms.on[a]) {
-                    (Contact::Force, _) => 0.0,
-                    (Contact::Rigid { mass }, Some(c)) => {
-                        let ca = if p.convective { acc } else { 0.0 };
-                        let wdd = c.dot(&c.n, ydd)
-                            + 2.0 * conv * c.dot(&c.dn, yd)
-                            + conv * conv * c.dot(&c.ddn, y)
-                            + ca * c.dot(&c.dn, y)
-                            + v * v * r2
-                            + acc * r1;
-                        mass * wdd
-                    }
-                    (_, None) => ground_force(&ax.contact, &self.road_v[a], v, acc, z, zd),
-                    (
-                        Contact::Tyre {
-                            dof,
-                            stiffness,
-                            damping,
-                        },
-                        Some(c),
-                    ) => {
-                        let w = c.dot(&c.n, y) + r;
-                        let wd = c.dot(&c.n, yd) + conv * c.dot(&c.dn, y) + v * r1;
-                        stiffness * (w - z[dof]) + damping * (wd - zd[dof])
-                    }
+            let m = &self.motion[a];
+            let on = self.terms.on[a];
+            if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+                self.gap[a] = match &on {
+                    Some(c) => compression(ax, m, c.reader(y, yd, ydd), z),
+                    None => compression(ax, m, no_bridge, z),
                 };
+                self.forces[a] = 0.0;
+                continue;
+            }
+            self.forces[a] = match &on {
+                Some(c) => force(ax, m, c.reader(y, yd, ydd), z, zd),
+                None => force(ax, m, no_bridge, z, zd),
+            };
         }
         self.loads.clear();
         for (a, c) in self.terms.on.iter().enumerate() {
@@ -484,5 +421,34 @@ impl<'a> Stepper<'a> {
         sys.matvec(&sys.m, &self.yd[..n], &mut self.tmp);
         let kin: f64 = self.tmp.iter().zip(&self.yd[..n]).map(|(a, b)| a * b).sum();
         0.5 * kin + 0.5 * sys.stiffness_form(mesh, &self.y[..n])
+    }
+}
+
+impl Switching for Stepper<'_> {
+    fn flight_slot(&mut self) -> &mut Option<Flight> {
+        &mut self.flight
+    }
+
+    fn advance(&mut self, step: usize) -> Result<()> {
+        self.trial(step)
+    }
+
+    fn state(&mut self) -> [&mut [f64]; 6] {
+        [
+            &mut self.y,
+            &mut self.yd,
+            &mut self.ydd,
+            &mut self.z,
+            &mut self.zd,
+            &mut self.zdd,
+        ]
+    }
+
+    fn indicators(&self) -> (&[f64], &[f64]) {
+        (&self.forces, &self.gap)
+    }
+
+    fn vehicle_matrices(&mut self) -> (&mut DMatrix<f64>, &mut DMatrix<f64>) {
+        (&mut self.av, &mut self.av_inv)
     }
 }

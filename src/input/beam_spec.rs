@@ -67,7 +67,10 @@ impl BeamKeys<'_> {
                         )),
                         Some(x) if !(x.is_finite() && x > 0.0) => Err(err(
                             &key(k),
-                            format!("= {x}: expected a positive finite number in {unit}"),
+                            format!(
+                                "= {}: expected a positive finite number in {unit}",
+                                crate::number_text::num(x)
+                            ),
                         )),
                         Some(x) => Ok(x),
                     }
@@ -82,7 +85,7 @@ impl BeamKeys<'_> {
                 if kappa > MAX_SHEAR_COEFFICIENT {
                     return Err(err(
                         &key("shear_coefficient"),
-                        format!("= {kappa}: expected a shear coefficient in (0, {MAX_SHEAR_COEFFICIENT}] (5/6 for a rectangle, about 0.5 for a thin-walled tube)"),
+                        format!("= {}: expected a shear coefficient in (0, {MAX_SHEAR_COEFFICIENT}] (5/6 for a rectangle, about 0.5 for a thin-walled tube)", crate::number_text::num(kappa)),
                     ));
                 }
                 let beam = Beam::timoshenko(i, g, area, kappa);

@@ -10,6 +10,7 @@ use crate::model::mesh::{Mesh, Section};
 use crate::model::run_params::{AccelerationCutoff, RunParams};
 use crate::model::scenario::{fastest_mode, BridgeModel, Rayleigh, Scenario};
 use crate::model::vehicle::VehicleSystem;
+use crate::number_text::num;
 
 impl Rayleigh {
     fn from_spec(r: &RayleighSpec) -> Rayleigh {
@@ -75,6 +76,15 @@ impl Scenario {
     pub fn from_case(case: &Case, speed_kmh: Option<f64>) -> Result<Scenario> {
         use crate::error::VbiError;
         let bridge = BridgeModel::from_case(case)?;
+        // a crossing's static solves need it: refused before any factorisation, naming the key
+        if let Some(m) = bridge.mesh.too_fine() {
+            let key = if case.bridge.mesh.is_some() {
+                "bridge.mesh"
+            } else {
+                "bridge.elements_per_span"
+            };
+            return Err(case.error(key, m));
+        }
         let vehicle = case.vehicle_model.clone().ok_or_else(|| {
             case.error( "vehicle", "missing: a crossing needs a [vehicle] table (or [[vehicles]] tables), e.g. model = \"half-car\" with preset = \"seed-half-car\"")
         })?;
@@ -83,7 +93,10 @@ impl Scenario {
         if !(speed.is_finite() && speed > 0.0) {
             return Err(case.error(
                 "run.speed_kmh",
-                format!("= {speed}: expected a speed > 0 km/h"),
+                format!(
+                    "= {}: expected a speed > 0 km/h",
+                    crate::number_text::num(speed)
+                ),
             ));
         }
         let mesh = &bridge.mesh;
@@ -102,7 +115,8 @@ impl Scenario {
                 return Err(case.error(
                     "run.probes",
                     format!(
-                        "probe at {x} m is off the bridge ({} m to {} m)",
+                        "probe at {} m is off the bridge ({} m to {} m)",
+                        num(x),
                         mesh.start(),
                         mesh.end()
                     ),
@@ -217,7 +231,10 @@ fn acceleration_cutoff(case: &Case, v: Option<&toml::Value>) -> Result<Accelerat
         Some(other) => return Err(case.error(key, format!("= {other}: {expected}"))),
     };
     if !(hz.is_finite() && hz > 0.0) {
-        return Err(case.error(key, format!("= {hz}: {expected}")));
+        return Err(case.error(
+            key,
+            format!("= {}: {expected}", crate::number_text::num(hz)),
+        ));
     }
     Ok(AccelerationCutoff::Hz(hz))
 }

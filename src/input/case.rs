@@ -180,7 +180,22 @@ pub struct RayleighSpec {
     pub alpha: Option<f64>,
     pub beta: Option<f64>,
     pub ratio: Option<f64>,
+    #[serde(default, deserialize_with = "two_modes")]
     pub modes: Option<[usize; 2]>,
+}
+
+/// `modes = [i, j]`: exactly two mode numbers (a fixed-size array would drop a third).
+fn two_modes<'de, D: de::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<[usize; 2]>, D::Error> {
+    let v: Vec<usize> = Deserialize::deserialize(d)?;
+    match v[..] {
+        [i, j] => Ok(Some([i, j])),
+        _ => Err(de::Error::custom(format!(
+            "= {v:?}: {} entries, expected two mode numbers [i, j] (the modes the ratio is fitted to)",
+            v.len()
+        ))),
+    }
 }
 
 impl Case {

@@ -3,8 +3,11 @@
 //! line, the value and the unit expected.
 
 use crate::error::{Result, VbiError};
-use crate::input::case::{BridgeSpec, Case, RayleighSpec, EI_RANGE, MASS_RANGE, MAX_ELEMENTS};
+use crate::input::case::{
+    BridgeSpec, Case, RayleighSpec, RoadSpec, EI_RANGE, MASS_RANGE, MAX_ELEMENTS,
+};
 use crate::input::diagnostics::key_line;
+use crate::number_text::num;
 
 /// An input error about `key`, located in the case.
 type At<'a> = &'a dyn Fn(&str, String) -> VbiError;
@@ -69,7 +72,7 @@ fn uniform_bridge(b: &BridgeSpec, err: At) -> Result<()> {
         positive(v).ok_or_else(|| {
             err(
                 key,
-                format!("= {v}: expected a positive finite number in {unit}"),
+                format!("= {}: expected a positive finite number in {unit}", num(v)),
             )
         })
     };
@@ -93,7 +96,7 @@ fn uniform_bridge(b: &BridgeSpec, err: At) -> Result<()> {
         if !(c.is_finite() && c >= 0.0) {
             return Err(err(
                 "bridge.damping_per_length",
-                format!("= {c}: expected a finite number >= 0 in N s/m^2"),
+                format!("= {}: expected a finite number >= 0 in N s/m^2", num(c)),
             ));
         }
     }
@@ -113,7 +116,11 @@ fn uniform_bridge(b: &BridgeSpec, err: At) -> Result<()> {
         if positive(l).is_none() {
             return Err(err(
                 "bridge.spans",
-                format!("span {} = {l}: expected a positive length in m", k + 1),
+                format!(
+                    "span {} = {}: expected a positive length in m",
+                    k + 1,
+                    num(l)
+                ),
             ));
         }
     }
@@ -185,7 +192,7 @@ fn rayleigh(r: &RayleighSpec, err: At) -> Result<()> {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(err(
                     key,
-                    format!("= {v}: expected a finite number >= 0 {unit}"),
+                    format!("= {}: expected a finite number >= 0 {unit}", num(v)),
                 ));
             }
         }
@@ -195,6 +202,53 @@ fn rayleigh(r: &RayleighSpec, err: At) -> Result<()> {
             return Err(err(
                 "bridge.rayleigh.modes",
                 format!("= [{i}, {j}]: expected two different mode numbers >= 1"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The largest `road.seed`: every whole number up to 2⁵³ − 1 is exact as a double, and a
+/// study's `[vary]` values pass through doubles, so two seeds above it could run as one.
+pub const MAX_SEED: u64 = (1 << 53) - 1;
+
+/// The `[road]` keys each profile reads (`approach_m` is read by all): any other is refused.
+const PROFILE_KEYS: [(&str, &[&str]); 4] = [
+    ("smooth", &[]),
+    ("iso8608", &["class", "seed"]),
+    ("file", &["path"]),
+    ("table", &["x_m", "r_m"]),
+];
+
+/// A `[road]` key the chosen profile does not read is an error, not silently ignored.
+fn unused_road_keys(r: &RoadSpec, err: &dyn Fn(&str, &str, String) -> VbiError) -> Result<()> {
+    let Some((_, used)) = PROFILE_KEYS.iter().find(|(p, _)| *p == r.profile) else {
+        return Ok(());
+    };
+    for (key, given) in [
+        ("class", r.class.is_some()),
+        ("seed", r.seed.is_some()),
+        ("path", r.path.is_some()),
+        ("x_m", r.x_m.is_some()),
+        ("r_m", r.r_m.is_some()),
+    ] {
+        if given && !used.contains(&key) {
+            let owner = PROFILE_KEYS
+                .iter()
+                .find(|(_, k)| k.contains(&key))
+                .map_or("", |(p, _)| p);
+            let reads = if used.is_empty() {
+                "only approach_m".to_string()
+            } else {
+                format!("{} and approach_m", used.join(", "))
+            };
+            return Err(err(
+                "road",
+                key,
+                format!(
+                    "is not used by profile = \"{}\" (it reads {reads}): remove `{key}`, or choose profile = \"{owner}\"",
+                    r.profile
+                ),
             ));
         }
     }
@@ -217,10 +271,11 @@ impl Case {
                     return Err(err(
                         "road",
                         "approach_m",
-                        format!("= {a}: expected a finite length >= 0 in m"),
+                        format!("= {}: expected a finite length >= 0 in m", num(a)),
                     ));
                 }
             }
+            unused_road_keys(r, &err)?;
             match r.profile.as_str() {
                 "smooth" => {}
                 "iso8608" => {
@@ -233,6 +288,13 @@ impl Case {
                             "road",
                             "class",
                             format!("= \"{c}\": expected an ISO 8608 class \"A\" to \"H\""),
+                        ));
+                    }
+                    if let Some(seed) = r.seed.filter(|&s| s > MAX_SEED) {
+                        return Err(err(
+                            "road",
+                            "seed",
+                            format!("= {seed}: expected a whole number from 0 to {MAX_SEED} (2^53 - 1: a study's [vary] values pass through doubles, exact for whole numbers only up to there)"),
                         ));
                     }
                 }
@@ -264,7 +326,7 @@ impl Case {
                 Some(x) if !(x.is_finite() && x > 0.0) => Err(err(
                     "run",
                     key,
-                    format!("= {x}: expected a finite number > 0 in {unit}"),
+                    format!("= {}: expected a finite number > 0 in {unit}", num(x)),
                 )),
                 _ => Ok(()),
             }
@@ -282,7 +344,7 @@ impl Case {
                     return Err(err(
                         "run",
                         key,
-                        format!("= {x}: expected a finite number >= 0 in {unit}"),
+                        format!("= {}: expected a finite number >= 0 in {unit}", num(x)),
                     ));
                 }
             }
@@ -292,7 +354,7 @@ impl Case {
                 return Err(err(
                     "run",
                     "acceleration",
-                    format!("= {a}: expected a finite number in m/s^2"),
+                    format!("= {}: expected a finite number in m/s^2", num(a)),
                 ));
             }
         }
@@ -301,7 +363,7 @@ impl Case {
                 return Err(err(
                     "run",
                     "probes",
-                    format!("contains {x}: expected positions in m"),
+                    format!("contains {}: expected positions in m", num(*x)),
                 ));
             }
         }

@@ -2,15 +2,23 @@
 //! made uniform in time; errors name the file, the line and the column.
 
 use crate::error::{Result, VbiError};
+use crate::number_text::num;
+use crate::results::weighting::round_sig;
 use serde::Serialize;
 use std::path::Path;
 
-/// Largest CSV file `read_history` reads.
-pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
+/// Largest CSV file `read_history` reads (the cap of every input file, `read::read_input`).
+pub const MAX_FILE_BYTES: u64 = crate::input::read::MAX_INPUT_BYTES;
 
 /// Two time steps are the same if they differ by at most this fraction of the median step
 /// (times printed to a few significant digits are not exactly uniform).
 pub const UNIFORM_STEP_TOLERANCE: f64 = 0.01;
+
+/// Uneven steps are resampled only within this factor of the median step (and
+/// [`UNIFORM_STEP_TOLERANCE`] for rounding): a longer step is a gap in the record, a shorter one
+/// would be lost by the resampling, and both are refused naming the row. It also bounds the
+/// resampled history to twice the file's samples.
+pub const MAX_STEP_RATIO: f64 = 2.0;
 
 /// How a history with non-uniform time steps was made uniform.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -50,8 +58,9 @@ impl History {
 /// Read `column` against `time_column` from the CSV file at `path` (a header row, then one
 /// row per sample, times increasing). Refuses a file over 64 MiB, a missing column (naming
 /// the columns there are), an empty, non-numeric or non-finite cell of the two columns
-/// (naming its line and column), fewer than two rows, and times that do not increase.
-/// Steps differing from their median by more than 1 % are resampled (see [`Resampling`]).
+/// (naming its line and column), fewer than two rows, times that do not increase and a step
+/// beyond [`MAX_STEP_RATIO`] of the median (naming its line). Steps differing from their
+/// median by more than 1 % are resampled (see [`Resampling`]).
 pub fn read_history(path: &Path, column: &str, time_column: &str) -> Result<History> {
     let file = path.display().to_string();
     let err = |line: Option<usize>, key: &str, message: String| VbiError::Input {
@@ -60,22 +69,10 @@ pub fn read_history(path: &Path, column: &str, time_column: &str) -> Result<Hist
         key: key.to_string(),
         message,
     };
-    let meta = std::fs::metadata(path).map_err(|e| VbiError::io(path, e))?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(err(
-            None,
-            "",
-            format!(
-                "file of {:.1} MiB is over the {} MiB limit of `vbi comfort`",
-                meta.len() as f64 / (1024.0 * 1024.0),
-                MAX_FILE_BYTES / (1024 * 1024)
-            ),
-        ));
-    }
+    let text = crate::input::read::read_input(path, "history file")?;
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| csv_error(&file, e))?;
+        .from_reader(text.as_bytes());
     let headers = rdr.headers().map_err(|e| csv_error(&file, e))?.clone();
     if headers.iter().all(str::is_empty) {
         return Err(err(
@@ -114,19 +111,56 @@ pub fn read_history(path: &Path, column: &str, time_column: &str) -> Result<Hist
                 time_column,
                 format!(
                     "time {} s does not increase (previous row {} s)",
-                    t[i],
-                    t[i - 1]
+                    num(t[i]),
+                    num(t[i - 1])
                 ),
             ));
         }
         steps.push(h);
     }
-    Ok(uniform_grid(t, v, steps))
+    let median = median(&steps);
+    let slack = MAX_STEP_RATIO * (1.0 + UNIFORM_STEP_TOLERANCE);
+    if let Some(i) = (1..n).find(|&i| !(median / slack..=median * slack).contains(&steps[i - 1])) {
+        let h = steps[i - 1];
+        let (what, ratio) = if h > median {
+            ("longer than", h / median)
+        } else {
+            ("shorter than", median / h)
+        };
+        return Err(err(
+            Some(lines[i]),
+            time_column,
+            format!(
+                "time {} s is {} s after the previous row ({} s), {} times {what} the median step \
+                 {} s (a gap, or uneven sampling): steps are resampled only within a factor {} \
+                 of the median; split the record there, or sample it evenly",
+                num(t[i]),
+                num(h),
+                num(t[i - 1]),
+                num(round_sig(ratio)),
+                num(median),
+                num(MAX_STEP_RATIO)
+            ),
+        ));
+    }
+    Ok(uniform_grid(t, v, steps, median))
+}
+
+/// The median of `steps` (not empty).
+fn median(steps: &[f64]) -> f64 {
+    let mut sorted = steps.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let k = sorted.len();
+    if k % 2 == 1 {
+        sorted[k / 2]
+    } else {
+        0.5 * (sorted[k / 2 - 1] + sorted[k / 2])
+    }
 }
 
 /// The time and value columns (`it`, `iv`) of every record, with each record's line.
 fn read_rows(
-    mut rdr: csv::Reader<std::fs::File>,
+    mut rdr: csv::Reader<&[u8]>,
     file: &str,
     it: usize,
     iv: usize,
@@ -152,7 +186,7 @@ fn read_rows(
                 Ok(x) => Err(err(
                     Some(line),
                     name,
-                    format!("{x}: expected a finite number"),
+                    format!("{}: expected a finite number", num(x)),
                 )),
                 Err(_) => Err(err(Some(line), name, format!("`{s}` is not a number"))),
             }
@@ -166,17 +200,11 @@ fn read_rows(
 
 /// The samples on a uniform grid: as they are when every step is within
 /// [`UNIFORM_STEP_TOLERANCE`] of the median, else interpolated linearly at the median step.
-fn uniform_grid(t: Vec<f64>, v: Vec<f64>, steps: Vec<f64>) -> History {
+fn uniform_grid(t: Vec<f64>, v: Vec<f64>, steps: Vec<f64>, median: f64) -> History {
     let n = t.len();
-    let mut sorted = steps;
-    sorted.sort_by(f64::total_cmp);
-    let k = sorted.len();
-    let median = if k % 2 == 1 {
-        sorted[k / 2]
-    } else {
-        0.5 * (sorted[k / 2 - 1] + sorted[k / 2])
-    };
-    let (min, max) = (sorted[0], sorted[sorted.len() - 1]);
+    let (min, max) = steps
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &h| (a.min(h), b.max(h)));
     let uniform = (max - median).max(median - min) <= UNIFORM_STEP_TOLERANCE * median;
     if uniform {
         return History {

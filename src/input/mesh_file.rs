@@ -138,7 +138,10 @@ fn named_sections(
             if !(v.is_finite() && v > 0.0) {
                 return Err(err(
                     &format!("{key}.{k}"),
-                    format!("= {v}: expected a positive finite number in {unit}"),
+                    format!(
+                        "= {}: expected a positive finite number in {unit}",
+                        crate::number_text::num(v)
+                    ),
                 ));
             }
         }
@@ -161,7 +164,7 @@ fn named_sections(
                 &format!("{key}.damping_per_length"),
                 format!(
                     "= {}: expected a finite number >= 0 in N s/m^2",
-                    s.damping_per_length
+                    crate::number_text::num(s.damping_per_length)
                 ),
             ));
         }

@@ -1,6 +1,7 @@
 //! Case, mesh, road and train files into model values, with every error located (file:line,
 //! key) here: the model layer below returns plain values and unlocated typed errors.
 
+pub mod absolute_paths;
 pub mod beam_spec;
 pub mod build;
 pub mod case;

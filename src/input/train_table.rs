@@ -71,18 +71,32 @@ pub fn parse(path: &Path, text: &str) -> Result<AxleTrain> {
             return Err(err(
                 i + 1,
                 "load_n",
-                format!("= {p}: expected a downward axle force > 0 N"),
+                format!(
+                    "= {}: expected a downward axle force > 0 N",
+                    crate::number_text::num(p)
+                ),
             ));
         }
         if let Some(&last) = offsets.last() {
             if x < last {
-                return Err(err(i + 1, "x_m", format!("= {x} after {last}: rows must be sorted by position behind the first axle (m)")));
+                return Err(err(
+                    i + 1,
+                    "x_m",
+                    format!(
+                        "= {} after {}: rows must be sorted by position behind the first axle (m)",
+                        crate::number_text::num(x),
+                        crate::number_text::num(last)
+                    ),
+                ));
             }
         } else if x != 0.0 {
             return Err(err(
                 i + 1,
                 "x_m",
-                format!("= {x}: the first axle is the reference, its position must be 0 m"),
+                format!(
+                    "= {}: the first axle is the reference, its position must be 0 m",
+                    crate::number_text::num(x)
+                ),
             ));
         }
         offsets.push(x);

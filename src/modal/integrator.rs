@@ -13,11 +13,12 @@
 use crate::error::{Result, VbiError};
 pub use crate::modal::basis::ModalBasis;
 use crate::modal::dopri::{Dopri, DopriParams};
+use crate::model::contact_kinematics::{force, no_bridge, tyre_load, AxleMotion, Field, Shape};
 use crate::model::mesh::Mesh;
-use crate::model::road::{ground_force, ground_load, Road};
+use crate::model::road::Road;
 use crate::model::run_params::{exit_time, RunParams};
 use crate::model::traffic::{Placement, Traffic};
-use crate::model::vehicle::{Axle, Contact, VehicleSystem};
+use crate::model::vehicle::{Contact, VehicleSystem};
 use crate::results::recorder::{ProbeSample, Recorder, VehicleSample};
 use crate::results::run_result::RunResult;
 use nalgebra::DMatrix;
@@ -114,10 +115,15 @@ pub fn simulate_modal_traffic(
                 acceleration: dot(0, state.qdd),
             };
         }
-        for (a, ax) in vehicle.axles.iter().enumerate() {
-            let pl = traffic.placement(a);
-            let xa = axle_x(basis, params, pl, t, ax.offset);
-            let f = contact_force(basis, road, params, pl, ax, t, xa, &state, &mut shapes);
+        for a in 0..vehicle.axles.len() {
+            let xa = axle_x(
+                basis,
+                params,
+                traffic.placement(a),
+                t,
+                vehicle.axles[a].offset,
+            );
+            let f = contact_force(basis, traffic, road, params, a, t, &state, &mut shapes);
             forces[a] = f;
             rec.contact_force(a, t, xa, f);
         }
@@ -193,61 +199,66 @@ struct ModalState<'s> {
     zd: &'s [f64],
 }
 
-/// The contact force (compressive positive) of axle `ax` at deck coordinate `xa`; `shapes` is
-/// scratch for the modes there.
+/// Axle `a`'s motion at t on the basis's span (`model/contact_kinematics.rs`).
+#[inline]
+fn motion(
+    basis: &ModalBasis,
+    traffic: &Traffic,
+    road: &Road,
+    p: &RunParams,
+    t: f64,
+    a: usize,
+) -> AxleMotion {
+    AxleMotion::at(traffic, p, road, (basis.x0, basis.x0 + basis.length), t, a)
+}
+
+/// ⟨s, u⟩ of the modes' values `shapes` (φ, φ', φ'', φ''' per mode) with the amplitudes
+/// `u` = [q, q̇, q̈].
+#[inline]
+fn reader<'r>(shapes: &'r [[f64; 4]], u: [&'r [f64]; 3]) -> impl Fn(Shape, Field) -> f64 + 'r {
+    move |s, f| {
+        let c = match s {
+            Shape::N => 0,
+            Shape::D => 1,
+            Shape::Dd => 2,
+        };
+        let x = match f {
+            Field::Y => u[0],
+            Field::Yd => u[1],
+            Field::Ydd => u[2],
+        };
+        shapes.iter().zip(x).map(|(p, qk)| p[c] * qk).sum::<f64>()
+    }
+}
+
+/// The contact force (compressive positive) of axle `a` at t; `shapes` is scratch for the
+/// modes at its point. At t = 0 the vehicle stands in static equilibrium on an undeformed,
+/// level deck.
 #[allow(clippy::too_many_arguments)]
 fn contact_force(
     basis: &ModalBasis,
+    traffic: &Traffic,
     road: &Road,
     params: &RunParams,
-    pl: &Placement,
-    ax: &Axle,
+    a: usize,
     t: f64,
-    xa: f64,
     s: &ModalState<'_>,
     shapes: &mut [[f64; 4]],
 ) -> f64 {
-    let (v, acc) = (pl.velocity_x(params, t), pl.acceleration_x(params));
-    if !on_deck(basis, xa) {
-        let road = road.at(xa - basis.x0, basis.length);
-        return ax.static_load + ground_force(&ax.contact, &road, v, acc, s.z, s.zd);
+    let ax = &traffic.system.axles[a];
+    let mut m = motion(basis, traffic, road, params, t, a);
+    if !m.on_deck {
+        return force(ax, &m, no_bridge, s.z, s.zd);
     }
-    let conv = params.convective;
-    let cv = if conv { v } else { 0.0 };
-    let on = t > 0.0;
-    let [r, r1, r2] = if on {
-        road.at(xa - basis.x0, basis.length)
-    } else {
-        [0.0; 3]
-    };
-    for (i, p) in shapes.iter_mut().enumerate() {
-        *p = if on { basis.shape(i + 1, xa) } else { [0.0; 4] };
-    }
-    let dot = |c: usize, vv: &[f64]| shapes.iter().zip(vv).map(|(p, qk)| p[c] * qk).sum::<f64>();
-    let (q, qd, qdd) = (s.q, s.qd, s.qdd);
-    ax.static_load
-        + match ax.contact {
-            Contact::Force => 0.0,
-            Contact::Tyre {
-                dof,
-                stiffness,
-                damping,
-            } => {
-                stiffness * (dot(0, q) + r - s.z[dof])
-                    + damping
-                        * (dot(0, qd) + cv * dot(1, q) + if on { v * r1 } else { 0.0 } - s.zd[dof])
-            }
-            Contact::Rigid { mass } if on => {
-                let ca = if conv { acc } else { 0.0 };
-                mass * (dot(0, qdd)
-                    + 2.0 * cv * dot(1, qd)
-                    + cv * cv * dot(2, q)
-                    + ca * dot(1, q)
-                    + v * v * r2
-                    + acc * r1)
-            }
-            Contact::Rigid { .. } => 0.0,
+    if t > 0.0 {
+        for (i, p) in shapes.iter_mut().enumerate() {
+            *p = basis.shape(i + 1, m.x);
         }
+    } else {
+        m.road = [0.0; 3];
+        shapes.iter_mut().for_each(|p| *p = [0.0; 4]);
+    }
+    force(ax, &m, reader(shapes, [s.q, s.qd, s.qdd]), s.z, s.zd)
 }
 
 /// The right-hand side of the first-order system x = (q, z, q̇, ż) of eqs. 13–20, with its
@@ -262,7 +273,6 @@ fn right_hand_side<'a>(
     let n = basis.modes;
     let nv = vehicle.dofs();
     let na = vehicle.axles.len();
-    let (len, x0) = (basis.length, basis.x0);
     let mv_inv = if nv > 0 {
         vehicle
             .mass
@@ -273,7 +283,6 @@ fn right_hand_side<'a>(
         DMatrix::zeros(0, 0)
     };
     let omega2: Vec<f64> = (1..=n).map(|i| basis.omega2(i)).collect();
-    let conv = params.convective;
     // per-evaluation scratch
     let mut phi = vec![[0.0f64; 4]; n * na];
     let mut fq = vec![0.0; n];
@@ -294,51 +303,27 @@ fn right_hand_side<'a>(
         }
         let mut rigid = false;
         for (a, ax) in vehicle.axles.iter().enumerate() {
-            let pl = traffic.placement(a);
-            let xa = axle_x(basis, params, pl, t, ax.offset);
-            let (v, acc) = (pl.velocity_x(params, t), pl.acceleration_x(params));
-            if !on_deck(basis, xa) {
-                // on the approach's rigid ground the tyre follows the road (FE: `stepper.rs`)
-                if let Some((dof, f)) = ground_load(&ax.contact, &road.at(xa - x0, len), v) {
+            let m = motion(basis, traffic, road, params, t, a);
+            if !m.on_deck {
+                // on the approach's rigid ground the tyre follows the road
+                if let Some((dof, f)) = tyre_load(ax, &m, no_bridge) {
                     fv[dof] += f;
                 }
                 continue;
             }
-            let ph = &mut phi[a * n..(a + 1) * n];
-            for (k, p) in ph.iter_mut().enumerate() {
-                *p = basis.shape(k + 1, xa);
+            for (k, p) in phi[a * n..(a + 1) * n].iter_mut().enumerate() {
+                *p = basis.shape(k + 1, m.x);
             }
-            let [r, r1, r2] = road.at(xa - x0, len);
-            let cv = if conv { v } else { 0.0 };
-            let w: f64 = ph.iter().zip(q).map(|(p, qk)| p[0] * qk).sum::<f64>() + r;
-            let wd: f64 = ph.iter().zip(qd).map(|(p, qk)| p[0] * qk).sum::<f64>()
-                + cv * ph.iter().zip(q).map(|(p, qk)| p[1] * qk).sum::<f64>()
-                + v * r1;
-            let p_load = match ax.contact {
-                Contact::Force => -ax.static_load,
-                Contact::Tyre {
-                    dof,
-                    stiffness,
-                    damping,
-                } => {
-                    let f = stiffness * (w - z[dof]) + damping * (wd - zd[dof]);
-                    fv[dof] += stiffness * w + damping * wd;
-                    -(ax.static_load + f)
-                }
-                Contact::Rigid { mass } => {
-                    rigid = true;
-                    let ca = if conv { acc } else { 0.0 };
-                    // the q̈ part m Σ φₖ q̈ₖ goes into the mass matrix below
-                    let known = 2.0 * cv * ph.iter().zip(qd).map(|(p, qk)| p[1] * qk).sum::<f64>()
-                        + ph.iter()
-                            .zip(q)
-                            .map(|(p, qk)| (cv * cv * p[2] + ca * p[1]) * qk)
-                            .sum::<f64>()
-                        + v * v * r2
-                        + acc * r1;
-                    -(ax.static_load + mass * known)
-                }
-            };
+            let ph = &phi[a * n..(a + 1) * n];
+            // the state's q̈ is the unknown: a rigid mass's m ⟨N, q̈⟩ goes into the mass
+            // matrix below (`rigid_accelerations`), so it is read as zero here (an empty
+            // slice sums to zero)
+            let read = reader(ph, [q, qd, &[]]);
+            if let Some((dof, f)) = tyre_load(ax, &m, &read) {
+                fv[dof] += f;
+            }
+            rigid |= matches!(ax.contact, Contact::Rigid { .. });
+            let p_load = -force(ax, &m, &read, z, zd);
             for i in 0..n {
                 fq[i] += ph[i][0] * p_load;
             }

@@ -29,6 +29,18 @@ impl Beam {
     }
 }
 
+/// The longest span over the shortest element above which a crossing's mesh is refused
+/// (`Mesh::too_fine`). Beyond it the rounded K's lowest eigenvalue is lost to round-off
+/// (ε (L/h)⁴ > 10): the static solve had been refused by a measured contraction that scatters
+/// with the rounding (on 20 m: 15,750 elements refused, 16,000 run, 18,000 refused, 23,250
+/// run), the factor or its refinement failed from 15,750 elements on 7 m, 20,250 on 100 m and
+/// 22,500 on 20 m (scanned in steps of 125), and crossings that did run were off by 2.5e-3
+/// at 19,000 and 1.4e-2 at 24,000 elements on 20 m (1e-6 up to 15,000).
+pub const MAX_SPAN_OVER_ELEMENT: f64 = 15_000.0;
+/// The Timoshenko shear parameter φ = 12EI/(κGA h²) above which the shear rigidity is named
+/// as the cause when the solves fail (`Mesh::shear_limited`); solves failed from about 3e5.
+pub const MAX_SHEAR_PARAMETER: f64 = 1e4;
+
 /// Section properties of one element (constant over it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Section {
@@ -112,6 +124,56 @@ impl Mesh {
         (0..self.element_count())
             .map(|e| self.element_length(e))
             .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The longest span between neighbouring supports, m (the whole length without two).
+    pub fn longest_span(&self) -> f64 {
+        let xs = self.support_positions();
+        if xs.len() < 2 {
+            return self.length();
+        }
+        xs.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
+    }
+
+    /// Why the mesh is too fine for double precision, if it is: the one criterion vbi refuses
+    /// meshes by, longest span over shortest element above `MAX_SPAN_OVER_ELEMENT` (monotone
+    /// in the element count; the stiffness matrix's condition grows as (L/h)⁴).
+    pub fn too_fine(&self) -> Option<String> {
+        let (l, h) = (self.longest_span(), self.shortest_element());
+        // the ratio as written (20 m / 25,000 elements) is not refused for its rounding
+        (l / h > MAX_SPAN_OVER_ELEMENT * (1.0 + 1e-9)).then(|| {
+            format!(
+                "the mesh is too fine for double precision: elements of h = {h:.3e} m on a span of L = {l} m (L/h = {:.0}) give a stiffness matrix whose condition number, about 0.4 (L/h)^4, leaves one solve wrong beyond what iterative refinement recovers; vbi takes L/h up to {MAX_SPAN_OVER_ELEMENT:.0}: use elements of at least {:.3e} m (at most {} elements on this span)",
+                l / h,
+                l / MAX_SPAN_OVER_ELEMENT,
+                MAX_SPAN_OVER_ELEMENT.floor() as u64
+            )
+        })
+    }
+
+    /// Why a Timoshenko section's shear rigidity is what limits the solves, if it is: the
+    /// largest φ = 12EI/(κGA h²) above `MAX_SHEAR_PARAMETER` (κGA so small against EI/h² that
+    /// the element's rotations decouple from its deflections to round-off).
+    pub fn shear_limited(&self) -> Option<String> {
+        let (e, phi) = (0..self.element_count())
+            .filter_map(|e| match self.sections[e].beam {
+                Beam::Timoshenko { kga, .. } => {
+                    let h = self.element_length(e);
+                    Some((e, 12.0 * self.sections[e].ei / (kga * h * h)))
+                }
+                Beam::EulerBernoulli => None,
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1))?;
+        let Beam::Timoshenko { kga, .. } = self.sections[e].beam else {
+            return None;
+        };
+        let (ei, h) = (self.sections[e].ei, self.element_length(e));
+        (phi > MAX_SHEAR_PARAMETER).then(|| {
+            format!(
+                "the shear stiffness κGA = {kga:.3e} N (shear_coefficient · G · area) is too small against EI/h^2 = {:.3e} N (EI = {ei:.3e} N m^2, elements of h = {h:.3e} m): φ = 12EI/(κGA h^2) = {phi:.2e}, so large that the stiffness matrix loses its digits to round-off; check G, area and shear_coefficient (a real section has φ below about 100)",
+                ei / (h * h)
+            )
+        })
     }
 
     /// The element holding `x` and the local coordinate there; `None` off the bridge.

@@ -1,5 +1,6 @@
 //! The physics being simulated, as plain values: mesh and sections, supports, road, vehicles, travel, the scenario. No file is read here.
 
+pub mod contact_kinematics;
 pub mod direction;
 pub mod dof_map;
 pub mod hermite;

@@ -3,7 +3,6 @@
 //! deck and `approach` metres of rigid ground before and after it (`road.approach_m`, the
 //! same profile); beyond that the ground is smooth (r = 0).
 
-use crate::model::vehicle::Contact;
 use std::f64::consts::PI;
 
 /// r, dr/dx, d²r/dx² at a point.
@@ -182,49 +181,6 @@ impl Road {
             return [0.0; 3];
         }
         self.raw(x)
-    }
-}
-
-/// Off the deck an axle rides rigid ground (the approach, `road.approach_m`), where the road
-/// point moves as w = r, ẇ = v r', ẅ = v² r'' + a r' (seed eqs. 2–4 without the bridge).
-/// For a tyre, the known part of its force that the road puts on its DOF, k_t r + c_t v r'
-/// (the tyre's own k_t, c_t are in the vehicle's grounded matrices); `None` on smooth
-/// ground, so that a run without an approach adds nothing.
-#[inline]
-pub fn ground_load(contact: &Contact, road: &RoadValue, v: f64) -> Option<(usize, f64)> {
-    let [r, r1, _] = *road;
-    match *contact {
-        Contact::Tyre {
-            dof,
-            stiffness,
-            damping,
-        } if r != 0.0 || r1 != 0.0 => Some((dof, stiffness * r + damping * v * r1)),
-        _ => None,
-    }
-}
-
-/// The contact force less the static load of an axle on rigid ground (compressive
-/// positive): a tyre's k_t (r − z) + c_t (v r' − ż), a rigid mass's m (v² r'' + a r'), a
-/// force's 0.
-#[inline]
-pub fn ground_force(
-    contact: &Contact,
-    road: &RoadValue,
-    v: f64,
-    acc: f64,
-    z: &[f64],
-    zd: &[f64],
-) -> f64 {
-    let [r, r1, r2] = *road;
-    match *contact {
-        Contact::Force => 0.0,
-        Contact::Rigid { mass } => mass * (v * v * r2 + acc * r1),
-        // written as −k (z − r): with r = 0 exactly today's −k z − c ż
-        Contact::Tyre {
-            dof,
-            stiffness,
-            damping,
-        } => -stiffness * (z[dof] - r) - damping * (zd[dof] - v * r1),
     }
 }
 

@@ -3,6 +3,7 @@
 use crate::error::{Result, VbiError};
 pub use crate::model::direction::Direction;
 use crate::model::mesh::Mesh;
+use crate::number_text::num;
 
 /// Run settings (SI units; the CLI converts km/h).
 #[derive(Debug, Clone, PartialEq)]
@@ -134,7 +135,7 @@ impl RunParams {
             return Err(VbiError::input(
                 "",
                 "run.contact",
-                format!("= \"unilateral\" is not supported by {what}: use the FE method, or run.contact = \"bonded\""),
+                format!("= \"unilateral\" is not supported by {what}: use the FE methods (--method fe or fe-modal), or run.contact = \"bonded\""),
             ));
         }
         Ok(())
@@ -145,31 +146,37 @@ impl RunParams {
         if !(self.speed.is_finite() && self.speed > 0.0) {
             return bad(
                 "run.speed_kmh",
-                format!("= {} km/h: expected a speed > 0", self.speed * 3.6),
+                format!("= {} km/h: expected a speed > 0", num(self.speed * 3.6)),
             );
         }
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return bad(
                 "run.dt",
-                format!("= {} s: expected a time step > 0", self.dt),
+                format!("= {} s: expected a time step > 0", num(self.dt)),
             );
         }
         if !self.acceleration.is_finite() {
             return bad(
                 "run.acceleration",
-                format!("= {}: expected a finite number in m/s^2", self.acceleration),
+                format!(
+                    "= {}: expected a finite number in m/s^2",
+                    num(self.acceleration)
+                ),
             );
         }
         if !(self.after_exit.is_finite() && self.after_exit >= 0.0) {
             return bad(
                 "run.after_exit",
-                format!("= {} s: expected a duration >= 0", self.after_exit),
+                format!("= {} s: expected a duration >= 0", num(self.after_exit)),
             );
         }
         if !(self.gravity.is_finite() && self.gravity >= 0.0) {
             return bad(
                 "run.gravity",
-                format!("= {}: expected a finite number >= 0 in m/s^2", self.gravity),
+                format!(
+                    "= {}: expected a finite number >= 0 in m/s^2",
+                    num(self.gravity)
+                ),
             );
         }
         self.newmark().validate(self.dt)
@@ -192,14 +199,18 @@ impl NewmarkParams {
             return Err(VbiError::input(
                 "",
                 "run.dt",
-                format!("= {dt}: expected a time step > 0 s"),
+                format!("= {}: expected a time step > 0 s", num(dt)),
             ));
         }
         if !(beta.is_finite() && beta > 0.0 && gamma.is_finite() && gamma > 0.0) {
             return Err(VbiError::input(
                 "",
                 "run.beta",
-                format!("beta = {beta}, gamma = {gamma}: expected positive Newmark parameters"),
+                format!(
+                    "beta = {}, gamma = {}: expected positive Newmark parameters",
+                    num(beta),
+                    num(gamma)
+                ),
             ));
         }
         Ok(())
@@ -250,7 +261,7 @@ pub fn check_resolution(params: &RunParams, deck: f64) -> Result<f64> {
             "run.dt",
             format!(
                 "= {} s: an axle crosses the {deck} m deck in {t:.4e} s, only {steps:.2} steps, so the peak response would be missed; use dt <= {:.3e} s (the crossing time / {})",
-                params.dt,
+                num(params.dt),
                 t / WARN_STEPS_ON_DECK,
                 WARN_STEPS_ON_DECK
             ),
@@ -270,7 +281,7 @@ pub fn exit_time(params: &RunParams, distance: f64) -> Result<f64> {
         return Err(VbiError::input(
             "",
             "run.acceleration",
-            format!("= {a} m/s^2: the vehicle stops after {:.3} m, before its last axle leaves the bridge ({distance:.3} m)", -v * v / (2.0 * a)),
+            format!("= {} m/s^2: the vehicle stops after {:.3} m, before its last axle leaves the bridge ({distance:.3} m)", num(a), -v * v / (2.0 * a)),
         ));
     }
     Ok((disc.sqrt() - v) / a)

@@ -3,7 +3,8 @@
 //! figures of a sweep (the runs in `studies::figure_runs`, the specs in `figure_specs`).
 
 use crate::error::{Result, VbiError};
-use crate::report::plot::{LinePlot, Series};
+use crate::input::read::read_input;
+use crate::report::plot::{drawable_range, LinePlot, Series};
 use crate::report::plot_waterfall::Waterfall;
 use std::path::{Path, PathBuf};
 
@@ -144,11 +145,11 @@ pub fn data_files(dir: &Path, figs: &[Figure]) -> Vec<(PathBuf, Vec<u8>)> {
 /// Read the figures written by `data_files` back (for `vbi plot DIR`).
 pub fn load(dir: &Path) -> Result<Vec<Figure>> {
     let index_path = dir.join("figures.json");
-    let text = std::fs::read_to_string(&index_path).map_err(|e| VbiError::io(&index_path, e))?;
+    let text = read_input(&index_path, "figure index")?;
     let bad = |m: String| VbiError::input(&index_path.display().to_string(), "", m);
     let index: Vec<serde_json::Value> =
         serde_json::from_str(&text).map_err(|e| bad(format!("not a figure index: {e}")))?;
-    let mut figs = Vec::new();
+    let mut figs: Vec<Figure> = Vec::new();
     for item in index {
         let field = |k: &str| {
             item.get(k)
@@ -158,10 +159,15 @@ pub fn load(dir: &Path) -> Result<Vec<Figure>> {
         };
         let name = field("name")?;
         crate::report::output::plain_file_name(&name).map_err(bad)?;
+        if figs.iter().any(|f| f.name == name) {
+            return Err(bad(format!(
+                "figure {name:?} is listed twice: expected each figure once"
+            )));
+        }
         let path = dir.join(format!("{name}.csv"));
         let pname = path.display().to_string();
-        let mut rd = csv::Reader::from_path(&path)
-            .map_err(|e| VbiError::input(&pname, "", e.to_string()))?;
+        let data = read_input(&path, "figure data")?;
+        let mut rd = csv::Reader::from_reader(data.as_bytes());
         let header: Vec<String> = rd
             .headers()
             .map_err(|e| VbiError::input(&pname, "", e.to_string()))?
@@ -198,6 +204,16 @@ pub fn load(dir: &Path) -> Result<Vec<Figure>> {
             .get("y_range")
             .and_then(|v| v.as_array())
             .and_then(|a| Some((a.first()?.as_f64()?, a.get(1)?.as_f64()?)));
+        if let Some((lo, hi)) = fig.y_range {
+            if !drawable_range(lo, hi) {
+                return Err(bad(format!(
+                    "figure {name:?}: y_range [{}, {}] cannot be drawn: expected finite lo < hi \
+                     with a finite width",
+                    crate::number_text::num(lo),
+                    crate::number_text::num(hi)
+                )));
+            }
+        }
         if field("kind")? == "waterfall" {
             let x = header
                 .iter()

@@ -7,6 +7,8 @@ pub mod figures;
 pub mod number_format;
 pub mod output;
 pub mod output_dir;
+pub mod output_lock;
+pub mod output_record;
 pub mod plot;
 pub mod plot_limits;
 pub mod plot_waterfall;

@@ -159,13 +159,34 @@ pub fn check_output_file(path: &Path, force: bool, inputs: &[PathBuf]) -> Result
     }
 }
 
-/// `.<name><tag><pid>` beside `path`.
+/// `.<name><tag><pid>` beside `path` (`name` shortened by [`short_name`]).
 pub(super) fn sibling(path: &Path, tag: &str) -> PathBuf {
     let name = path
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    path.with_file_name(format!(".{name}{tag}{}", std::process::id()))
+    path.with_file_name(format!(".{}{tag}{}", short_name(&name), std::process::id()))
+}
+
+/// Longest output name kept whole in the names of its temporaries and lock: they add up to 21
+/// bytes (`.`, `.vbi-lock-`, a pid) and a file name has at most 255.
+const SHORT_NAME_BYTES: usize = 200;
+
+/// `name` as the hidden siblings of an output spell it: whole up to [`SHORT_NAME_BYTES`], else
+/// its first 150 bytes, `~` and a hash of the whole name (so long names still differ).
+pub(super) fn short_name(name: &str) -> String {
+    if name.len() <= SHORT_NAME_BYTES {
+        return name.to_string();
+    }
+    let mut cut = 150;
+    while !name.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    // FNV-1a, 64 bits
+    let hash = name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    });
+    format!("{}~{hash:016x}", &name[..cut])
 }
 
 /// Write `path` through `fill`: a new path or a regular file atomically (temporary sibling,
@@ -197,13 +218,13 @@ pub fn write_atomic(
         if !dir.as_os_str().is_empty() {
             std::fs::create_dir_all(dir).map_err(|e| VbiError::write(dir, e))?;
             let name = real.file_name().unwrap_or_default().to_string_lossy();
-            remove_stale(dir, &[format!(".{name}.partial-")]);
+            remove_stale(dir, &[format!(".{}.partial-", short_name(&name))]);
         }
     }
     let tmp = sibling(&real, ".partial-");
     register(&tmp);
     let result = (|| {
-        let f = std::fs::File::create(&tmp)?;
+        let f = create_fresh(&tmp)?;
         let mut w = std::io::BufWriter::new(f);
         fill(&mut w)?;
         w.flush()?;
@@ -229,9 +250,29 @@ pub fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result
     })
 }
 
+/// `bytes` into a new file at `path`: whatever has the name (a planted symlink, a file left by
+/// a dead run of the same pid) is removed first, and the file is created exclusively, so the
+/// write never goes through a symlink.
+fn write_new(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    create_fresh(path)?.write_all(bytes)
+}
+
+/// A new, empty file at `path` (a temporary name), created exclusively after removing whatever
+/// had the name, so that no write goes through a symlink planted there.
+fn create_fresh(path: &Path) -> std::io::Result<std::fs::File> {
+    if std::fs::symlink_metadata(path).is_ok() {
+        std::fs::remove_file(path)?;
+    }
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)
+}
+
 /// Write several files so that either all appear complete or none does: each is rendered in
 /// memory, written under a temporary name, and renamed only once every write has succeeded.
-/// (Inside an [`OutputDir`] the whole directory is swapped in as well.)
+/// The renames replace whatever has each name, a symlink included: nothing is written through
+/// a link. (Inside an [`OutputDir`] the whole directory is swapped in as well.)
 pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     let mut written: Vec<PathBuf> = Vec::new();
     let cleanup = |w: &[PathBuf]| {
@@ -252,7 +293,7 @@ pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
         let tmp = sibling(path, ".partial-");
         register(&tmp);
         written.push(tmp.clone());
-        if let Err(e) = std::fs::write(&tmp, bytes) {
+        if let Err(e) = write_new(&tmp, bytes) {
             cleanup(&written);
             return Err(VbiError::write(path, e));
         }
@@ -336,6 +377,16 @@ mod tests {
             }
             assert!(plain_file_name(bad).is_err(), "{bad:?}");
         }
+    }
+
+    #[test]
+    fn long_names_are_shortened_for_their_temporaries_and_stay_distinct() {
+        assert_eq!(short_name("run"), "run");
+        let a = "é".repeat(127); // 254 bytes
+        let b = format!("{}x", "é".repeat(126));
+        let (sa, sb) = (short_name(&a), short_name(&b));
+        assert!(sa.len() <= 170 && sa != sb, "{sa} {sb}");
+        assert!(sa.starts_with(&"é".repeat(75)));
     }
 
     #[test]

@@ -3,27 +3,12 @@
 
 use crate::error::{Result, VbiError};
 use crate::report::output::{
-    pid_alive, register, remove_any, remove_stale, restore_stale, sibling, unregister, write_atomic,
+    register, remove_any, remove_stale, restore_stale, short_name, sibling, unregister,
+    write_atomic,
 };
-use std::io::Write;
+use crate::report::output_lock::take_lock;
+use crate::report::output_record::{foreign_entries, write_record, RECORD};
 use std::path::{Path, PathBuf};
-
-/// Whether a directory entry is something vbi writes into an output directory, so that
-/// `--force` may replace it: CSV, JSON, PNG and SVG files, `figures/`, unfinished temporaries.
-fn written_by_vbi(entry: &std::fs::DirEntry) -> bool {
-    let name = entry.file_name().to_string_lossy().into_owned();
-    let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
-    if is_dir {
-        return name == "figures"
-            && std::fs::read_dir(entry.path())
-                .map(|rd| rd.flatten().all(|e| written_by_vbi(&e)))
-                .unwrap_or(false);
-    }
-    [".csv", ".json", ".png", ".svg", ".partial"]
-        .iter()
-        .any(|x| name.ends_with(x))
-        || name.contains(".partial-")
-}
 
 /// An output directory written whole: files go into [`OutputDir::path`] (a hidden sibling of
 /// the target), and [`OutputDir::commit`] swaps it into place. Dropped without a commit (an
@@ -38,8 +23,8 @@ pub struct OutputDir {
 impl OutputDir {
     /// Lock `target` for this process and create the temporary directory. Refuses a target
     /// that is not a directory, one that holds an input, a non-empty one without `force`, and
-    /// with `force` one holding files vbi does not write; a lock held by a live process is an
-    /// error, a dead one's lock and temporaries are removed.
+    /// with `force` one holding entries its record (`.vbi-files`) does not list; a lock held
+    /// by a live process is an error, a dead one's lock and temporaries are removed.
     pub fn create(target: &Path, force: bool, inputs: &[PathBuf]) -> Result<OutputDir> {
         let shown = target.display().to_string();
         let usage = |m: String| VbiError::Usage(format!("output directory {shown} {m}"));
@@ -78,6 +63,8 @@ impl OutputDir {
             .ok_or_else(|| usage("is a file-system root".into()))?
             .to_string_lossy()
             .into_owned();
+        // the hidden siblings spell a long name short (a file name has at most 255 bytes)
+        let name = short_name(&name);
         let lock = target.with_file_name(format!(".{name}.vbi-lock"));
         take_lock(&lock, &shown)?;
         let mut out = OutputDir {
@@ -95,7 +82,11 @@ impl OutputDir {
         }
         remove_stale(
             &parent,
-            &[format!(".{name}.vbi-tmp-"), format!(".{name}.vbi-old-")],
+            &[
+                format!(".{name}.vbi-tmp-"),
+                format!(".{name}.vbi-old-"),
+                format!(".{name}.vbi-lock-"),
+            ],
         );
         if std::fs::metadata(&out.target).is_ok() {
             let entries: Vec<std::fs::DirEntry> = std::fs::read_dir(&out.target)
@@ -108,15 +99,20 @@ impl OutputDir {
                         .into(),
                 ));
             }
-            let foreign: Vec<String> = entries
-                .iter()
-                .filter(|e| !written_by_vbi(e))
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect();
-            if !foreign.is_empty() {
+            let foreign = foreign_entries(&out.target)?;
+            if let Some(first) = foreign.first() {
+                let more = match foreign.len() {
+                    1 => String::new(),
+                    n => format!(" and {} more", n - 1),
+                };
+                let why = if out.target.join(RECORD).exists() {
+                    format!("not listed in its {RECORD}")
+                } else {
+                    format!("it has no {RECORD}, vbi's list of the files it wrote there")
+                };
                 return Err(usage(format!(
-                    "holds files vbi does not write ({}): --force replaces only a directory of vbi outputs; move them or choose another --out",
-                    foreign.join(", ")
+                    "holds files vbi did not write ({}{more}; {why}): --force replaces only a directory of vbi's own outputs; move them or choose another --out",
+                    crate::input::diagnostics::printable(first)
                 )));
             }
         }
@@ -137,9 +133,11 @@ impl OutputDir {
         &self.target
     }
 
-    /// Mark `summary.json` (if any) `"complete": true`, written last, then swap the directory
-    /// into place; an old one is moved aside first and removed after.
+    /// Record the files written (`.vbi-files`), mark `summary.json` (if any) `"complete":
+    /// true`, written last, then swap the directory into place; an old one is moved aside
+    /// first and removed after.
     pub fn commit(mut self) -> Result<()> {
+        write_record(&self.tmp)?;
         let summary = self.tmp.join("summary.json");
         if summary.exists() {
             let text = std::fs::read(&summary).map_err(|e| VbiError::write(&summary, e))?;
@@ -181,56 +179,4 @@ impl Drop for OutputDir {
         let _ = std::fs::remove_file(&self.lock);
         unregister(&self.lock);
     }
-}
-
-/// Create the advisory lock file `lock` holding this pid; a lock of a dead process is removed.
-fn take_lock(lock: &Path, shown: &str) -> Result<()> {
-    for _ in 0..2 {
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(lock)
-        {
-            Ok(mut f) => {
-                return writeln!(f, "{}", std::process::id()).map_err(|e| VbiError::write(lock, e))
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                let holder = std::fs::read_to_string(lock)
-                    .ok()
-                    .and_then(|s| s.trim().parse::<u32>().ok());
-                match holder {
-                    Some(pid) if pid_alive(pid) => {
-                        return Err(VbiError::Usage(format!(
-                            "output directory {shown} is being written by another vbi (pid {pid}, lock file {}): wait for it to finish, or choose another --out",
-                            lock.display()
-                        )))
-                    }
-                    // dead, or not yet written by a process that has just created it
-                    None if lock_is_fresh(lock) => {
-                        return Err(VbiError::Usage(format!(
-                            "output directory {shown} is locked by another vbi (lock file {}): wait for it to finish, or remove the lock file if no vbi is running",
-                            lock.display()
-                        )))
-                    }
-                    _ => {
-                        let _ = std::fs::remove_file(lock);
-                    }
-                }
-            }
-            Err(e) => return Err(VbiError::write(lock, e)),
-        }
-    }
-    Err(VbiError::Usage(format!(
-        "output directory {shown}: could not take the lock {}",
-        lock.display()
-    )))
-}
-
-/// A lock file without a pid younger than a few seconds may still be being written.
-fn lock_is_fresh(lock: &Path) -> bool {
-    std::fs::metadata(lock)
-        .and_then(|m| m.modified())
-        .ok()
-        .and_then(|t| t.elapsed().ok())
-        .is_some_and(|age| age.as_secs() < 10)
 }

@@ -2,7 +2,8 @@
 //!
 //! Pure Rust: text is rendered with an embedded DejaVu Sans font through `ab_glyph`, so no
 //! system font library is needed. Every figure is written to `<stem>.png` (1200×800) and
-//! `<stem>.svg`, each first written under a temporary name and then renamed into place.
+//! `<stem>.svg`, both first written under temporary names and then renamed into place
+//! (`output::write_all_atomic`, which replaces a symlink rather than following it).
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -94,8 +95,12 @@ impl LinePlot<'_> {
         let labels: Vec<&str> = self.series.iter().map(|s| s.label).collect();
         let rows = labels.iter().filter(|l| !l.is_empty()).count();
         if let Some((lo, hi)) = self.y_range {
-            if !(lo.is_finite() && hi.is_finite() && hi > lo) {
-                return Err(fail(format!("vertical range {lo}..{hi} is empty")));
+            if !drawable_range(lo, hi) {
+                return Err(fail(format!(
+                    "vertical range {}..{} is empty or too wide to draw",
+                    crate::number_text::num(lo),
+                    crate::number_text::num(hi)
+                )));
             }
             y = (lo, hi);
         } else if rows > 0 {
@@ -172,6 +177,10 @@ pub(super) fn axes<'a, DB: DrawingBackend>(
     y: (f64, f64),
     right: u32,
 ) -> Result<Chart<'a, DB>, String> {
+    // an axis wider than f64 would lay out ticks without end
+    if !(drawable_range(x.0, x.1) && drawable_range(y.0, y.1)) {
+        return Err(format!("axis range {x:?} × {y:?} is too wide to draw"));
+    }
     let mut b = ChartBuilder::on(root);
     b.margin(20)
         .margin_right(right)
@@ -290,6 +299,11 @@ impl Legend {
     }
 }
 
+/// Whether an axis can span `lo..hi`: both finite, `lo < hi`, and the width finite too.
+pub fn drawable_range(lo: f64, hi: f64) -> bool {
+    lo.is_finite() && hi.is_finite() && hi > lo && (hi - lo).is_finite()
+}
+
 /// The smallest and largest finite value, if any.
 pub(super) fn bounds(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     v.filter(|v| v.is_finite()).fold(None, |r, v| {
@@ -389,14 +403,11 @@ pub(super) fn save(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
             .and_then(|mut w| w.write_image_data(&rgb))
             .map_err(|e| fail(&png, e.to_string()))?;
     }
-    write(&png, &bytes)?;
     let mut text = String::new();
     fig.draw(SVGBackend::with_string(&mut text, SIZE).into_drawing_area())
         .map_err(|e| fail(&svg, e))?;
-    write(&svg, text.as_bytes())
-}
-
-/// Writes `bytes` to `path` by `output::write_atomic` (the one atomic writer).
-fn write(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    crate::report::output::write_atomic(path, |w| w.write_all(bytes)).map_err(PlotError::Write)
+    // both files or neither, each renamed over whatever has the name (a planted symlink is
+    // replaced, never followed): a figure lands in its folder only
+    crate::report::output::write_all_atomic(&[(png, bytes), (svg, text.into_bytes())])
+        .map_err(PlotError::Write)
 }

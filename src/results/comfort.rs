@@ -9,6 +9,7 @@
 //! window that starts late enough.
 
 use crate::error::{Result, VbiError};
+use crate::number_text::num;
 use crate::results::weighting::{round_sig, Weighting, WeightingFilter};
 use serde::Serialize;
 
@@ -42,12 +43,15 @@ impl ComfortParams {
     pub fn validate(&self) -> Result<()> {
         let bad = |key: &str, m: String| Err(VbiError::input("", key, m));
         if !self.t0_s.is_finite() {
-            return bad("t0", format!("time of the first sample {} s", self.t0_s));
+            return bad(
+                "t0",
+                format!("time of the first sample {} s", num(self.t0_s)),
+            );
         }
         for (key, v) in [("from", self.from_s), ("to", self.to_s)] {
             if let Some(v) = v {
                 if !v.is_finite() {
-                    return bad(key, format!("{v} s: expected a finite time"));
+                    return bad(key, format!("{} s: expected a finite time", num(v)));
                 }
             }
         }
@@ -55,7 +59,11 @@ impl ComfortParams {
             if b <= a {
                 return bad(
                     "to",
-                    format!("window --from {a} s --to {b} s: expected from < to"),
+                    format!(
+                        "window --from {} s --to {} s: expected from < to",
+                        num(a),
+                        num(b)
+                    ),
                 );
             }
         }
@@ -64,7 +72,7 @@ impl ComfortParams {
                 "mtvv_tau",
                 format!(
                     "running r.m.s. integration time {} s: expected > 0",
-                    self.mtvv_tau_s
+                    num(self.mtvv_tau_s)
                 ),
             );
         }
@@ -332,10 +340,10 @@ fn window(n: usize, dt: f64, p: &ComfortParams) -> Result<(usize, usize)> {
             "",
             format!(
                 "window {} … {} s holds fewer than two samples of the record {} … {} s",
-                p.from_s.map_or("start".into(), |v| format!("{v}")),
-                p.to_s.map_or("end".into(), |v| format!("{v}")),
-                round_sig(p.t0_s),
-                round_sig(t_end)
+                p.from_s.map_or("start".into(), num),
+                p.to_s.map_or("end".into(), num),
+                num(round_sig(p.t0_s)),
+                num(round_sig(t_end))
             ),
         ));
     }

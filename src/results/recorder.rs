@@ -160,7 +160,6 @@ impl Recorder {
 
     /// Keep no ẅ histories (a loop that limits the frequency itself, by modal truncation,
     /// needs none): frees the buffers `new` sized for a cut-off.
-    #[allow(dead_code)] // for the FE mode-superposition loop (issue 14)
     pub fn without_acceleration_series(mut self) -> Recorder {
         self.res.acceleration_series = Vec::new();
         self.keep_acceleration = false;

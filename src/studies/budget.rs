@@ -157,6 +157,12 @@ struct Shape {
     written: f64,
     nodes: f64,
     axles: f64,
+    /// the axles on the deck, averaged over the run's time (and the mean of their cube)
+    on_deck: f64,
+    on_deck_cubed: f64,
+    /// vehicle DOFs carried by every step (all vehicles, on the deck or not)
+    vehicle_dofs: f64,
+    vehicles: f64,
     /// ẅ histories kept for a deck-acceleration cut-off: every node and probe (`Recorder`)
     accel_series: f64,
     /// the lowest cut-off it may have (Hz; EN 1991-2: at least 30 Hz), for the filter's pad
@@ -175,9 +181,25 @@ fn shape(sc: &Scenario) -> Result<Shape> {
         veh.dofs() as f64,
         veh.axles.len() as f64,
     );
+    // the axles on the deck at a few hundred instants of the run
+    let samples = 256;
+    let (lo, hi) = (mesh.start(), mesh.end());
+    let (mut on, mut on3) = (0.0, 0.0);
+    for i in 0..samples {
+        let t = duration * (i as f64 + 0.5) / samples as f64;
+        let m = (0..veh.axles.len())
+            .filter(|&a| (lo..=hi).contains(&traffic.axle_x(p, mesh, t, a)))
+            .count() as f64;
+        on += m / samples as f64;
+        on3 += m * m * m / samples as f64;
+    }
     Ok(Shape {
         steps,
         duration,
+        on_deck: on,
+        on_deck_cubed: on3,
+        vehicle_dofs: nv,
+        vehicles: traffic.placements.len() as f64,
         // times, x_front, 5 per probe, vehicle, contact, the two per-step maxima
         recorded: 4.0 + 5.0 * np + nv + na,
         written: 2.0 + 5.0 * np + nv + na,
@@ -224,20 +246,21 @@ pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estima
         Method::Fe => {
             let dofs = 2.0 * s.nodes;
             (
-                dofs * BYTES_PER_DOF,
-                s.steps * dofs * (1.0 + s.axles) * 15.0,
+                dofs * BYTES_PER_DOF + vehicle_matrices(&s),
+                s.steps * (dofs * (1.0 + s.on_deck) * 15.0 + vehicle_step_ops(&s)),
             )
         }
         Method::FeModal { modes, .. } => {
             let dofs = 2.0 * s.nodes;
-            // the modes: a guess of 20 for a cut-off; the eigen-solve ~ 30 solves of the block
+            // the modes: a guess of 20 for a cut-off; the eigen-solve as `eigen` (a beam's band: 3)
             let n = match modes {
                 crate::model::scenario::ModeSelection::Count(c) => c as f64,
                 crate::model::scenario::ModeSelection::UpToHz(_) => 20f64.min(dofs),
             };
+            let basis = eigen(dofs as usize, n as usize, 3);
             (
-                dofs * n * 8.0 + s.nodes * n * 24.0,
-                30.0 * dofs * n * 20.0
+                (dofs * n * 8.0 + s.nodes * n * 24.0).max(basis.memory),
+                basis.seconds * FLOPS
                     + s.steps * (n * (s.axles * 8.0 + s.nodes * 8.0 + n * 2.0) + s.nodes * 12.0),
             )
         }
@@ -277,10 +300,75 @@ pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estima
     };
     Ok(Estimate {
         steps: s.steps,
-        memory: model + record + snapshots + output,
+        memory: model + record + snapshots + output * HISTORY_COPIES + traffic_bytes(&s),
         output,
-        seconds: ops / FLOPS + output * 5e-9,
+        seconds: ops / FLOPS + output * 5e-9 + s.steps * s.vehicles * POST_PER_VEHICLE_STEP,
     })
+}
+
+/// Copies of history.csv's text held while it is written (cells, lines, the file's bytes).
+const HISTORY_COPIES: f64 = 3.0;
+/// Per vehicle and step, the passes after the stepping (the quasi-static maxima, comfort
+/// filters, envelopes): measured 18-28 µs with 10 to 150 half-cars.
+const POST_PER_VEHICLE_STEP: f64 = 2e-5;
+/// Per axle and step, the stepper's contact terms (measured 3.5 µs with 10 half-cars).
+const CONTACT_OPS: f64 = 3500.0;
+
+/// Bytes of the vehicles' dense matrices: mass, damping, stiffness, A_v and its inverse,
+/// and their copies for a unilateral contact.
+fn vehicle_matrices(s: &Shape) -> f64 {
+    8.0 * s.vehicle_dofs * s.vehicle_dofs * 8.0
+}
+
+/// Bytes per vehicle and step beyond the recorder's columns (its seats' and tyres' histories
+/// as kept for comfort and contact checks): measured about 650 in all with half-cars.
+fn traffic_bytes(s: &Shape) -> f64 {
+    (s.steps + 1.0) * s.vehicles * 250.0
+}
+
+/// One FE step's work on the vehicles, in flop-equivalents: three products with dense
+/// n_v × n_v matrices (M_v z̈*, C_v ż*, A_v⁻¹ r_v) read across their columns, whose cost per
+/// entry grows from about 2 ns in cache by about 1 ns per MB of the three matrices (measured
+/// with 60, 100, 150 and 200 half-cars of 6 DOFs: 5 ns at 3.1 MB, 10 ns at 8.6 MB, 20 ns at
+/// 19 MB, 83 ns at 35 MB on a loaded machine); each axle's contact terms; and the contact
+/// system of the axles on the deck (m³).
+fn vehicle_step_ops(s: &Shape) -> f64 {
+    let nv2 = s.vehicle_dofs * s.vehicle_dofs;
+    let bytes = 3.0 * nv2 * 8.0;
+    let ns_per_entry = (2.0 + 1.2 * bytes / 1e6).min(200.0);
+    3.0 * nv2 * ns_per_entry * FLOPS * 1e-9
+        + s.axles * CONTACT_OPS
+        + 2.0 * s.on_deck_cubed
+        + 2.0 * s.on_deck * s.vehicle_dofs
+}
+
+/// Iterations of the subspace iteration assumed: its block of 2p columns gains a factor
+/// (λ_p/λ_2p)² ≈ 1/256 a sweep on a beam's λ ∝ k⁴, so 1e-12 takes about five.
+const EIGEN_ITERATIONS: f64 = 6.0;
+
+/// The lowest `count` modes of `n` DOFs of half-bandwidth `band` (`vbi modes`, fe-modal's
+/// basis): shift-invert subspace iteration on a block of q = max(2p, p + 8) columns (each
+/// sweep: q banded solves with their refinement, an M-orthonormalisation and two projections
+/// of n q² each, a q × q eigenproblem, the rotation), or a dense solve of n³ when the block
+/// fills more than half the space (`fe::modes`).
+pub fn eigen(n: usize, count: usize, band: usize) -> Estimate {
+    let (nf, p, b) = (n as f64, count as f64, band.max(1) as f64);
+    let q = (2.0 * p).max(p + 8.0).min(nf);
+    let (ops, memory) = if 2.0 * q <= nf {
+        let sweep = 10.0 * nf * q * q + 30.0 * nf * b * q + 30.0 * q * q * q;
+        (
+            EIGEN_ITERATIONS * sweep,
+            4.0 * nf * q * 8.0 + 6.0 * q * q * 8.0 + nf * b * 8.0 * 4.0,
+        )
+    } else {
+        (10.0 * nf * nf * nf, 4.0 * nf * nf * 8.0)
+    };
+    Estimate {
+        steps: 0.0,
+        memory,
+        output: nf * p * CELL_BYTES,
+        seconds: ops / FLOPS,
+    }
 }
 
 /// Frýba's series with `modes` terms on the crossing's time grid (validation references).
@@ -371,88 +459,13 @@ pub fn refined_crossing(sc: &Scenario, elements: usize, spans: usize, dt: f64) -
     let record = (steps + 1.0) * s.recorded * 8.0 + accel_bytes(&s, steps, dt);
     Ok(Estimate {
         steps,
-        memory: dofs * BYTES_PER_DOF + record,
+        memory: dofs * BYTES_PER_DOF + record + vehicle_matrices(&s),
         output: 0.0,
-        seconds: steps * dofs * (1.0 + s.axles) * 15.0 / FLOPS,
+        seconds: steps * (dofs * (1.0 + s.on_deck) * 15.0 + vehicle_step_ops(&s)) / FLOPS
+            + steps * s.vehicles * POST_PER_VEHICLE_STEP,
     })
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::input::case::{Case, CaseSource};
-
-    /// The seed case with `run` (`key = value`) replacing that key of `[run]`.
-    fn seed_with(run: &str) -> Scenario {
-        let key = run.split('=').next().unwrap_or("").trim();
-        let text: String = crate::input::case::SEED_CASE
-            .lines()
-            .filter(|l| key.is_empty() || !l.starts_with(&format!("{key} ")))
-            .map(|l| format!("{l}\n"))
-            .collect::<String>()
-            .replace("[run]\n", &format!("[run]\n{run}\n"));
-        let case = Case::parse(&text, CaseSource::File("s.toml".into())).unwrap();
-        Scenario::from_case(&case, None).unwrap()
-    }
-
-    #[test]
-    fn the_seed_run_is_small_and_slips_are_refused_with_the_flag() {
-        let sc = seed_with("");
-        let e = crossing(&sc, Method::Fe, true).unwrap();
-        assert!(e.steps > 4000.0 && e.steps < 6000.0, "{e:?}");
-        assert_eq!(e.check("simulate", false).unwrap(), None);
-        for run in ["after_exit = 1e16", "after_exit = 1e300", "dt = 1e-9"] {
-            let e = crossing(&seed_with(run), Method::Fe, true).unwrap();
-            let msg = e.check("simulate", false).unwrap_err().to_string();
-            assert!(
-                msg.contains("--allow-large") || msg.contains("machine"),
-                "{run}: {msg}"
-            );
-        }
-        let e = crossing(&sc, Method::Modal { modes: 100_000 }, true).unwrap();
-        assert!(e.check("simulate", true).is_err() || e.seconds > MAX_SECONDS);
-        assert!(e.check("simulate", false).is_err());
-        let e = closed_form(&sc, 1_000_000_000).unwrap();
-        assert!(e.check("closed form", false).is_err());
-    }
-
-    #[test]
-    fn a_deck_acceleration_cut_off_adds_its_histories_to_the_memory() {
-        let with = seed_with("");
-        let none = seed_with("acceleration_cutoff_hz = \"none\"");
-        let (a, b) = (
-            crossing(&with, Method::Fe, false).unwrap(),
-            crossing(&none, Method::Fe, false).unwrap(),
-        );
-        // the seed case: 101 nodes and 1 probe over every step, 8 bytes each, plus the
-        // filter's 16 columns over the steps and the mirrored end (4 periods of 30 Hz at
-        // dt = 1 ms: 134 steps)
-        let expected = ((a.steps + 1.0) * (101.0 + 1.0) + (a.steps + 1.0 + 134.0) * 16.0) * 8.0;
-        assert!((a.memory - b.memory - expected).abs() < 1e-6 * expected);
-    }
-
-    #[test]
-    fn a_large_run_is_warned_about_and_the_flag_lifts_the_limit() {
-        let e = Estimate {
-            steps: 1e6,
-            memory: 100.0 * MIB,
-            output: 10.0 * MIB,
-            seconds: 2.0 * WARN_SECONDS,
-        };
-        assert!(e.check("run", false).unwrap().unwrap().contains("large"));
-        let big = Estimate {
-            seconds: 2.0 * MAX_SECONDS,
-            ..e
-        };
-        assert!(big.check("run", false).is_err());
-        assert!(big.check("run", true).unwrap().is_some());
-    }
-
-    #[test]
-    fn sizes_read_in_plain_units() {
-        assert_eq!(bytes(3.0 * MIB), "3 MiB");
-        assert_eq!(bytes(f64::INFINITY), "unbounded");
-        assert_eq!(duration(90.0), "2 min");
-        assert_eq!(duration(f64::INFINITY), "forever");
-    }
-}
+#[path = "budget_tests.rs"]
+mod tests;

@@ -74,8 +74,6 @@ impl Scenario {
                     simulate_fe_modal(basis, &traffic, &self.road, &self.params)
                 }
                 _ => {
-                    // refuse unilateral contact before the eigen-solve
-                    self.params.bonded_only("--method fe-modal")?;
                     let sys = self.bridge.assemble()?;
                     let basis = self.modal_bridge(&sys, method)?;
                     simulate_fe_modal(&basis, &traffic, &self.road, &self.params)

@@ -4,6 +4,7 @@
 
 use crate::error::{Result, VbiError};
 use crate::model::scenario::{Method, Scenario};
+use crate::number_text::num;
 use crate::results::response::{maxima, Maxima};
 use crate::results::run_result::RunResult;
 pub use crate::studies::kept_runs::{Keep, KeptRuns};
@@ -41,7 +42,9 @@ impl SweepParams {
         {
             return Err(VbiError::Usage(format!(
                 "speed range --from {} --to {} --step {}: expected 0 < from < to and step > 0 (km/h)",
-                self.from_kmh, self.to_kmh, self.step_kmh
+                num(self.from_kmh),
+                num(self.to_kmh),
+                num(self.step_kmh)
             )));
         }
         if (self.to_kmh - self.from_kmh) / self.step_kmh > 100_000.0 {
@@ -314,10 +317,7 @@ pub fn sweep_keeping(
     // fe: the factorised bridge; fe-modal: the FE modes, solved once for every speed
     let (prepared, basis) = match (method, sys.as_ref()) {
         (Method::Fe, Some(s)) => (Some(sc.prepare(s)?), None),
-        (Method::FeModal { .. }, Some(s)) => {
-            sc.params.bonded_only("--method fe-modal")?;
-            (None, Some(sc.modal_bridge(s, method)?))
-        }
+        (Method::FeModal { .. }, Some(s)) => (None, Some(sc.modal_bridge(s, method)?)),
         _ => (None, None),
     };
     let prep = prepared

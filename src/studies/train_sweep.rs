@@ -220,10 +220,7 @@ fn modal_basis<'a>(
     method: Method,
 ) -> Result<Option<crate::fe::modal_superposition::ModalBridge<'a>>> {
     match method {
-        Method::FeModal { .. } => {
-            sc.params.bonded_only("--method fe-modal")?;
-            Ok(Some(sc.modal_bridge(sys, method)?))
-        }
+        Method::FeModal { .. } => Ok(Some(sc.modal_bridge(sys, method)?)),
         _ => Ok(None),
     }
 }

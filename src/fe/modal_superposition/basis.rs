@@ -118,14 +118,18 @@ impl<'a> ModalBridge<'a> {
     }
 
     /// The deck-acceleration cut-off of `cutoff` for this bridge, Hz (`None`: no cut-off),
-    /// by `fe::cutoff::resolve_on` from the basis's own f1, f2, f3. A basis that stops below
-    /// it truncates at its own edge (`edge_hz`), and that is the cut-off.
-    pub fn acceleration_cutoff_hz(&self, cutoff: AccelerationCutoff) -> Result<Option<f64>> {
-        let wanted = cutoff::resolve_on(cutoff, &self.lowest_hz)?;
-        Ok(match wanted {
-            Some(f) => Some(f.min(self.edge_hz)),
-            None => self.edge_hz.is_finite().then_some(self.edge_hz),
-        })
+    /// by `fe::cutoff::resolve_on` from the basis's own f1, f2, f3, and the frequency the
+    /// basis truncates at: the cut-off, or the basis's own edge (`edge_hz`) when it stops
+    /// below the cut-off or there is none. Only the first is a cut-off that the step must
+    /// resolve: without one, fe-modal counts every mode of its basis, as direct FE reports every
+    /// mode of its mesh unfiltered.
+    pub fn acceleration_cutoff_hz(
+        &self,
+        cutoff: AccelerationCutoff,
+    ) -> Result<(Option<f64>, Option<f64>)> {
+        let wanted = cutoff::resolve_on(cutoff, &self.lowest_hz)?.map(|f| f.min(self.edge_hz));
+        let edge = self.edge_hz.is_finite().then_some(self.edge_hz);
+        Ok((wanted, wanted.or(edge)))
     }
 
     /// How many of the superposed modes lie at or below `cutoff_hz` (all with `None`); the

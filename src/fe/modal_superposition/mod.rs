@@ -13,6 +13,8 @@ pub mod sampler;
 pub mod stepper;
 
 use crate::error::{Result, VbiError};
+use crate::fe::flight::Flight;
+use crate::fe::time_loop::{self, Solver};
 use crate::model::road::Road;
 use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
@@ -23,7 +25,6 @@ use sampler::ModalSampler;
 use stepper::ModalStepper;
 
 /// One crossing of `traffic` on the prepared modal basis (shared by the runs of a sweep).
-/// Bonded contact only.
 pub fn simulate_fe_modal(
     basis: &ModalBridge<'_>,
     traffic: &Traffic,
@@ -31,50 +32,65 @@ pub fn simulate_fe_modal(
     params: &RunParams,
 ) -> Result<RunResult> {
     params.validate()?;
-    params.bonded_only("--method fe-modal")?;
     let mesh = basis.mesh;
     let deck = mesh.length();
     crate::model::run_params::check_resolution(params, deck)?;
     let t_exit = traffic.exit_time(params, deck)?;
-    let steps = params.steps(t_exit + params.after_exit);
-    let cutoff = basis.acceleration_cutoff_hz(params.acceleration_cutoff)?;
-    if let Some(fc) = cutoff {
-        // the step must resolve the modes it keeps (as the low-pass of direct FE asks)
+    // with an approach the run goes on until the last axle has ridden it past the exit
+    let steps = params.steps(traffic.end_time(params, deck)? + params.after_exit);
+    let (wanted, cutoff) = basis.acceleration_cutoff_hz(params.acceleration_cutoff)?;
+    if let Some(fc) = wanted {
+        // the step must resolve the cut-off (as the low-pass of direct FE asks)
         crate::results::lowpass::check_step(fc, params.dt)?;
     }
-    let mut sampler = ModalSampler::new(basis, params, basis.modes_up_to(cutoff))?;
-    let mut stepper = ModalStepper::new(basis, traffic, road, params)?;
+    let sampler = ModalSampler::new(basis, params, basis.modes_up_to(cutoff))?;
+    let stepper = ModalStepper::new(basis, traffic, road, params)?;
     let n_snap = steps
         .checked_div(params.snapshot_every)
         .map_or(0, |k| k + 1);
     // the truncation is done by the sampler: no ẅ histories to filter after the run
     let mut rec = Recorder::new(params, traffic, &sampler.points, steps, n_snap, t_exit)
         .without_acceleration_series();
-    if params.record_energy {
-        rec.energy(0.0);
-    }
-    record(&stepper, &mut sampler, &mut rec, 0)?;
-    for step in 1..=steps {
-        crate::progress::step(step);
-        stepper.step(step)?;
-        let t = step as f64 * params.dt;
-        for a in 0..stepper.forces.len() {
-            // only a tensile force is kept (`Recorder::contact_force`)
-            if stepper.forces[a] < 0.0 {
-                rec.contact_force(a, t, stepper.axle_x(t, a), stepper.forces[a]);
-            }
-        }
-        if params.record_energy {
-            rec.energy(stepper.energy());
-        }
-        record(&stepper, &mut sampler, &mut rec, step)?;
-    }
+    let mut run = FeModalRun { stepper, sampler };
+    time_loop::run(&mut run, &mut rec, params, steps)?;
     let mut res = rec.finish();
     res.acceleration_filter = match cutoff {
         Some(cutoff_hz) => AccelerationFilter::ModalTruncation { cutoff_hz },
         None => AccelerationFilter::Unfiltered,
     };
     Ok(res)
+}
+
+/// fe-modal as the time loop's solver: the reduced stepper and the sampler of its modes.
+struct FeModalRun<'a> {
+    stepper: ModalStepper<'a>,
+    sampler: ModalSampler,
+}
+
+impl Solver for FeModalRun<'_> {
+    fn step(&mut self, step: usize) -> Result<()> {
+        self.stepper.step(step)
+    }
+
+    fn forces(&self) -> &[f64] {
+        &self.stepper.forces
+    }
+
+    fn axle_x(&self, t: f64, a: usize) -> f64 {
+        self.stepper.axle_x(t, a)
+    }
+
+    fn flight(&self) -> Option<&Flight> {
+        self.stepper.flight.as_ref()
+    }
+
+    fn energy(&mut self) -> f64 {
+        self.stepper.energy()
+    }
+
+    fn record(&mut self, rec: &mut Recorder, step: usize) -> Result<()> {
+        record(&self.stepper, &mut self.sampler, rec, step)
+    }
 }
 
 /// Keep one instant; a non-finite field names the point and the step.

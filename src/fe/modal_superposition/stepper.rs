@@ -10,68 +10,17 @@
 
 use crate::error::{Result, VbiError};
 use crate::fe::contact::ContactPoint;
-use crate::fe::coupling::small_solve;
+use crate::fe::dense_lu;
+use crate::fe::flight::{step_switching, Flight, Switching};
 use crate::fe::modal_superposition::basis::ModalBridge;
 use crate::fe::newmark::Newmark;
 use crate::fe::recovery::PointLoad;
-use crate::model::road::{Road, RoadValue};
-use crate::model::run_params::RunParams;
+use crate::model::contact_kinematics::AxleMotion;
+use crate::model::road::Road;
+use crate::model::run_params::{ContactModel, RunParams};
 use crate::model::traffic::Traffic;
 use crate::model::vehicle::{Contact, VehicleSystem};
 use nalgebra::DMatrix;
-
-/// A dense LU factor with partial pivoting, `a` row-major (the constant bridge block).
-#[derive(Debug, Clone)]
-struct DenseLu {
-    n: usize,
-    lu: Vec<f64>,
-    piv: Vec<usize>,
-}
-
-impl DenseLu {
-    fn new(mut lu: Vec<f64>, n: usize) -> Option<DenseLu> {
-        let mut piv: Vec<usize> = (0..n).collect();
-        for c in 0..n {
-            let p = (c..n).max_by(|&i, &j| lu[i * n + c].abs().total_cmp(&lu[j * n + c].abs()))?;
-            if lu[p * n + c] == 0.0 || !lu[p * n + c].is_finite() {
-                return None;
-            }
-            if p != c {
-                for k in 0..n {
-                    lu.swap(p * n + k, c * n + k);
-                }
-                piv.swap(p, c);
-            }
-            for r in c + 1..n {
-                let f = lu[r * n + c] / lu[c * n + c];
-                lu[r * n + c] = f;
-                for k in c + 1..n {
-                    lu[r * n + k] -= f * lu[c * n + k];
-                }
-            }
-        }
-        Some(DenseLu { n, lu, piv })
-    }
-
-    /// x = A⁻¹ b into `x` (`b` untouched).
-    fn solve(&self, b: &[f64], x: &mut [f64]) {
-        let (n, lu) = (self.n, &self.lu);
-        for i in 0..n {
-            let mut s = b[self.piv[i]];
-            for k in 0..i {
-                s -= lu[i * n + k] * x[k];
-            }
-            x[i] = s;
-        }
-        for i in (0..n).rev() {
-            let mut s = x[i];
-            for k in i + 1..n {
-                s -= lu[i * n + k] * x[k];
-            }
-            x[i] = s / lu[i * n + i];
-        }
-    }
-}
 
 /// The state of an fe-modal crossing and the scratch of its steps.
 pub struct ModalStepper<'a> {
@@ -83,7 +32,8 @@ pub struct ModalStepper<'a> {
     pub nm: Newmark,
     /// Λ + a0 I + a1 C_q, row-major, and its factor
     ab: Vec<f64>,
-    ab_lu: DenseLu,
+    ab_lu: Vec<f64>,
+    ab_swaps: Vec<usize>,
     av: DMatrix<f64>,
     av_inv: DMatrix<f64>,
     /// modal state
@@ -105,10 +55,12 @@ pub struct ModalStepper<'a> {
     /// right-hand sides [bridge; vehicle], and the solve's copy
     rhs: Vec<f64>,
     sol: Vec<f64>,
-    /// the coupled (nm + nv)² matrix, row-major
+    /// the coupled (nm + nv)² matrix, row-major, and its row swaps
     big: Vec<f64>,
+    swaps: Vec<usize>,
     on: Vec<Option<ContactPoint>>,
-    road_v: Vec<RoadValue>,
+    /// each axle's motion and the instant it was taken at
+    motion: Vec<(f64, AxleMotion)>,
     /// per axle φₐ, φ'ₐ, φ''ₐ (nm each; the last two for coupled contacts only)
     phi_n: Vec<f64>,
     phi_d: Vec<f64>,
@@ -125,6 +77,10 @@ pub struct ModalStepper<'a> {
     vehicle_axles: Vec<(usize, usize, bool)>,
     /// every axle a constant force: the contact forces never change
     force_only: bool,
+    /// unilateral contact (`None`: bonded tyres)
+    pub flight: Option<Flight>,
+    /// per axle: an airborne tyre's compression P + k_t (w − z_j), N
+    gap: Vec<f64>,
 }
 
 impl<'a> ModalStepper<'a> {
@@ -146,8 +102,12 @@ impl<'a> ModalStepper<'a> {
             }
             ab[i * m + i] += basis.omega2[i] + nm_.a0;
         }
-        let ab_lu = DenseLu::new(ab.clone(), m)
-            .ok_or_else(|| VbiError::Numerical("the modal effective matrix is singular".into()))?;
+        let (mut ab_lu, mut ab_swaps) = (ab.clone(), vec![0; m]);
+        if !dense_lu::factor(&mut ab_lu, &mut ab_swaps, m, m) {
+            return Err(VbiError::Numerical(
+                "the modal effective matrix is singular".into(),
+            ));
+        }
         let av = &vehicle.stiffness + &vehicle.mass * nm_.a0 + &vehicle.damping * nm_.a1;
         let av_inv = if nv > 0 {
             av.clone().try_inverse().ok_or_else(|| {
@@ -165,6 +125,7 @@ impl<'a> ModalStepper<'a> {
             nm: nm_,
             ab,
             ab_lu,
+            ab_swaps,
             av,
             av_inv,
             q: vec![0.0; m],
@@ -182,8 +143,9 @@ impl<'a> ModalStepper<'a> {
             rhs: vec![0.0; m + nv],
             sol: vec![0.0; m + nv],
             big: vec![0.0; (m + nv) * (m + nv)],
+            swaps: vec![0; m + nv],
             on: vec![None; na],
-            road_v: vec![[0.0; 3]; na],
+            motion: vec![(f64::NAN, AxleMotion::default()); na],
             phi_n: vec![0.0; na * m],
             phi_d: vec![0.0; na * m],
             phi_dd: vec![0.0; na * m],
@@ -193,7 +155,12 @@ impl<'a> ModalStepper<'a> {
             deck_axles: Vec::with_capacity(na),
             vehicle_axles: vehicle_axles(traffic),
             force_only: vehicle.axles.iter().all(|ax| ax.contact == Contact::Force),
+            flight: None,
+            gap: vec![0.0; na],
         };
+        if params.contact == ContactModel::Unilateral {
+            s.flight = Some(Flight::new(vehicle, &s.av, &s.av_inv, nm_.a1, m));
+        }
         s.initial_acceleration()?;
         for a in 0..na {
             let x = s.axle_x(0.0, a);
@@ -249,7 +216,7 @@ impl<'a> ModalStepper<'a> {
                 }
             }
         }
-        if any && !small_solve(&mut a, &mut self.qdd, m, m) {
+        if any && !dense_lu::factor_solve(&mut a, &mut self.qdd, &mut vec![0; m], m, m) {
             return Err(VbiError::Numerical(
                 "singular initial contact system".into(),
             ));
@@ -278,8 +245,14 @@ impl<'a> ModalStepper<'a> {
         }
     }
 
-    /// Advance from step − 1 to `step` (t = step dt). Allocates nothing.
+    /// Advance from step − 1 to `step` (t = step dt). Allocates nothing. With unilateral
+    /// contact a step in which a tyre leaves or meets the road is taken again (`fe/flight.rs`).
     pub fn step(&mut self, step: usize) -> Result<()> {
+        step_switching(self, step, self.params.dt)
+    }
+
+    /// One Newmark step with the current contact set.
+    fn trial(&mut self, step: usize) -> Result<()> {
         let t = step as f64 * self.params.dt;
         let (m, nv, nm) = (self.q.len(), self.z.len(), self.nm);
         nm.predict(&self.q, &self.qd, &self.qdd, &mut self.qs, &mut self.qdds);
@@ -299,7 +272,8 @@ impl<'a> ModalStepper<'a> {
         }
         self.contact_terms(t);
         if self.active.is_empty() {
-            self.ab_lu.solve(&self.rhs[..m], &mut self.q);
+            self.q.copy_from_slice(&self.rhs[..m]);
+            dense_lu::solve(&self.ab_lu, &self.ab_swaps, m, m, &mut self.q);
             for i in 0..nv {
                 self.z[i] = (0..nv).map(|j| self.av_inv[(i, j)] * self.rhs[m + j]).sum();
             }
@@ -361,12 +335,41 @@ impl<'a> ModalStepper<'a> {
             }
         }
         self.sol.copy_from_slice(&self.rhs);
-        if !small_solve(&mut self.big, &mut self.sol, s, s) {
+        if !dense_lu::factor_solve(&mut self.big, &mut self.sol, &mut self.swaps, s, s) {
             return false;
         }
         self.q.copy_from_slice(&self.sol[..m]);
         self.z.copy_from_slice(&self.sol[m..]);
         true
+    }
+}
+
+impl Switching for ModalStepper<'_> {
+    fn flight_slot(&mut self) -> &mut Option<Flight> {
+        &mut self.flight
+    }
+
+    fn advance(&mut self, step: usize) -> Result<()> {
+        self.trial(step)
+    }
+
+    fn state(&mut self) -> [&mut [f64]; 6] {
+        [
+            &mut self.q,
+            &mut self.qd,
+            &mut self.qdd,
+            &mut self.z,
+            &mut self.zd,
+            &mut self.zdd,
+        ]
+    }
+
+    fn indicators(&self) -> (&[f64], &[f64]) {
+        (&self.forces, &self.gap)
+    }
+
+    fn vehicle_matrices(&mut self) -> (&mut DMatrix<f64>, &mut DMatrix<f64>) {
+        (&mut self.av, &mut self.av_inv)
     }
 }
 

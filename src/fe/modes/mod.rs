@@ -14,7 +14,9 @@
 //! solves, which made the projected mass matrix indefinite from 41 modes of 200 DOFs on), and
 //! ω² is the Rayleigh quotient with ∫EI(w'')² summed exactly.
 
+mod cluster;
 mod dense;
+pub mod sturm;
 mod subspace;
 
 use crate::error::{Result, VbiError};

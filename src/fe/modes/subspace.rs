@@ -2,6 +2,7 @@
 //! conjugate gradients on the exact residual, the Ritz basis M-orthonormalised, ω² the
 //! Rayleigh quotient with ∫EI(w″)² summed exactly (see `fe::modes`).
 
+use super::cluster::plan;
 use super::{ModeParams, Modes};
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
@@ -31,11 +32,16 @@ pub(super) fn subspace(
 ) -> Result<Modes> {
     let n = sys.size();
     let p = params.count;
-    let q = block_size(p, n);
-    // Shift of the order of the fundamental of a free–free beam over the whole length.
-    let sigma = shift(mesh);
+    // Shift of the order of the fundamental of a free–free beam over the whole length, or
+    // just below a cluster of the lowest eigenvalues, with a block to match (`cluster`).
+    let plan = plan(sys, mesh, p, params);
+    let (q, sigma) = (plan.q, plan.sigma);
     let a = sys.combine(&[(1.0, &sys.k), (sigma, &sys.m)]);
-    let mut factor = factor_bridge(mesh, sys, &a, BLOCK_COLUMNS, "modal analysis: K + σM")?;
+    let mut factor = factor_bridge(mesh, sys, &a, BLOCK_COLUMNS, "modal analysis: K + σM")
+        .map_err(|e| match mesh.shear_limited().or_else(|| mesh.too_fine()) {
+            Some(m) => VbiError::Numerical(format!("modal analysis: {m}")),
+            None => e,
+        })?;
     let mut op = ShiftedOperator::new(sys, mesh, sigma);
 
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
@@ -110,8 +116,14 @@ pub(super) fn subspace(
             });
         }
     }
+    let why = match plan.cluster {
+        Some(c) => format!(
+            ", although shifted to the cluster of {c} nearly equal frequencies at mode {p} (equal spans?) with {q} vectors; ask for fewer modes"
+        ),
+        None => String::new(),
+    };
     Err(VbiError::Numerical(format!(
-        "modal analysis: subspace iteration did not converge in {} iterations",
+        "modal analysis: the subspace iteration for {p} modes did not converge in {} iterations{why}",
         params.max_iterations
     )))
 }
@@ -225,6 +237,9 @@ fn refine(
     let err = dot(&w.r, &w.z) / energy;
     if err <= SOLVE_ACCEPT {
         return Ok(());
+    }
+    if let Some(m) = mesh.shear_limited() {
+        return Err(VbiError::Numerical(format!("modal analysis: {m}")));
     }
     let (h, l) = (mesh.shortest_element(), mesh.length());
     Err(VbiError::Numerical(format!(

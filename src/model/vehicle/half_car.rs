@@ -122,7 +122,10 @@ impl VehicleModel for HalfCar {
             if m > 0.0 && k <= 0.0 {
                 return Err(ParamError::new(
                     key,
-                    format!("= {k}: a seat with mass needs a seat stiffness > 0 N/m"),
+                    format!(
+                        "= {}: a seat with mass needs a seat stiffness > 0 N/m",
+                        crate::number_text::num(k)
+                    ),
                 ));
             }
         }

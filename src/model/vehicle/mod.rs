@@ -164,7 +164,10 @@ pub(crate) fn check(key: &str, v: f64, zero_ok: bool, unit: &str) -> Result<(), 
         let what = if zero_ok { ">= 0" } else { "> 0" };
         Err(ParamError::new(
             key,
-            format!("= {v}: expected a finite number {what} in {unit}"),
+            format!(
+                "= {}: expected a finite number {what} in {unit}",
+                crate::number_text::num(v)
+            ),
         ))
     }
 }

@@ -3,6 +3,9 @@
 
 use super::{ModalStepper, Row};
 use crate::fe::contact::ContactPoint;
+use crate::model::contact_kinematics::{
+    airborne_load, compression, force, no_bridge, step_terms, AxleMotion, Field, Shape,
+};
 use crate::model::vehicle::Contact;
 
 impl ModalStepper<'_> {
@@ -18,13 +21,14 @@ impl ModalStepper<'_> {
         for v in 0..self.vehicle_axles.len() {
             let (a0, a1, sorted) = self.vehicle_axles[v];
             let (lo, hi) = if sorted {
-                // a margin of 1e-9 deck lengths; the deck test below decides exactly
+                // the deck and its approaches, with a margin of 1e-9 deck lengths; the deck
+                // test in `axle_terms` decides exactly
                 let s = self.traffic.placements[v].travelled(p, t);
-                let tol = 1e-9 * deck;
+                let (tol, ap) = (1e-9 * deck, self.traffic.approach);
                 let axles = &self.vehicle.axles[a0..a1];
                 (
-                    a0 + axles.partition_point(|ax| ax.offset < s - deck - tol),
-                    a0 + axles.partition_point(|ax| ax.offset <= s + tol),
+                    a0 + axles.partition_point(|ax| ax.offset < s - deck - ap - tol),
+                    a0 + axles.partition_point(|ax| ax.offset <= s + ap + tol),
                 )
             } else {
                 (a0, a1)
@@ -35,78 +39,73 @@ impl ModalStepper<'_> {
         }
     }
 
-    /// Axle a's terms at t, if it is on the deck.
+    /// Axle a's terms at t (`model/contact_kinematics.rs`): on the deck its modal vectors and
+    /// its coupling; on the approach its tyre's road load on the vehicle.
     fn axle_terms(&mut self, a: usize, t: f64) {
         let (mesh, dofs, p, nm) = (self.basis.mesh, &self.basis.sys.dofs, self.params, self.nm);
-        let (x0, deck, x_end) = (mesh.start(), mesh.length(), mesh.end());
         let m = self.q.len();
         let ax = self.vehicle.axles[a];
-        let pl = self.traffic.placement(a);
-        let x = pl.position(p, x0, x_end, t, ax.offset);
-        if !(x0..=x_end).contains(&x) {
-            return;
-        }
-        let Some(c) = ContactPoint::at(mesh, dofs, x) else {
+        let mut mo = AxleMotion::at(self.traffic, p, self.road, (mesh.start(), mesh.end()), t, a);
+        let cp = if mo.on_deck {
+            ContactPoint::at(mesh, dofs, mo.x)
+        } else {
+            None
+        };
+        mo.on_deck = cp.is_some();
+        self.motion[a] = (t, mo);
+        let Some(c) = cp else {
+            let st = if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+                airborne_load(&ax, &self.zs)
+            } else {
+                step_terms(&ax, &mo, (nm.a0, nm.a1), no_bridge, &self.zs).vehicle
+            };
+            if let Some((dof, q)) = st {
+                self.rhs[m + dof] += q;
+            }
             return;
         };
         self.on[a] = Some(c);
         self.deck_axles.push(a);
         self.modal_row(&c, &c.n, a, Row::N);
-        // velocity and acceleration along +x (eqs. 3–4 differentiate along the deck)
-        let (v, acc) = (pl.velocity_x(p, t), pl.acceleration_x(p));
-        let conv = if p.convective { v } else { 0.0 };
-        let extra = match ax.contact {
-            Contact::Force => 0.0,
-            Contact::Rigid { mass } => {
-                self.road_v[a] = self.road.at(x - x0, deck);
-                let [_, r1, r2] = self.road_v[a];
-                self.modal_row(&c, &c.dn, a, Row::D);
-                self.modal_row(&c, &c.ddn, a, Row::Dd);
-                // ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (v² φ'' + a φ')ᵀq + v² r'' + a r'   (seed eq. 4)
-                let ca = if p.convective { acc } else { 0.0 };
-                let (k1, k2) = (2.0 * conv * nm.a1 + ca, conv * conv);
-                let (mut fq, mut fd) = (0.0, 0.0);
-                for i in 0..m {
-                    let (pn, pd, pdd) = (
-                        self.phi_n[a * m + i],
-                        self.phi_d[a * m + i],
-                        self.phi_dd[a * m + i],
-                    );
-                    self.eta[a * m + i] = mass * (nm.a0 * pn + k1 * pd + k2 * pdd);
-                    fq += pn * self.qdds[i];
-                    fd += pd * self.qs[i];
-                }
-                self.kappa[a] = 0.0;
-                self.active.push(a);
-                mass * (fq + 2.0 * conv * fd + v * v * r2 + acc * r1)
-            }
-            Contact::Tyre {
-                dof,
-                stiffness: kt,
-                damping: ct,
-            } => {
-                self.road_v[a] = self.road.at(x - x0, deck);
-                let [r, r1, _] = self.road_v[a];
-                self.modal_row(&c, &c.dn, a, Row::D);
-                // tyre force kt (w − z_j) + ct (ẇ − ż_j), w = φᵀq + r (eq. 2),
-                // ẇ = φᵀq̇ + v φ'ᵀq + v r' (eq. 3)
-                let kappa = kt + ct * nm.a1;
-                let mut fd = 0.0;
-                for i in 0..m {
-                    let (pn, pd) = (self.phi_n[a * m + i], self.phi_d[a * m + i]);
-                    self.eta[a * m + i] = kappa * pn + ct * conv * pd;
-                    fd += pn * self.qs[i];
-                }
-                self.kappa[a] = kappa;
-                let q = kt * r + ct * (fd + v * r1);
+        if ax.contact != Contact::Force {
+            self.modal_row(&c, &c.dn, a, Row::D);
+        }
+        if let Contact::Rigid { .. } = ax.contact {
+            self.modal_row(&c, &c.ddn, a, Row::Dd);
+        }
+        if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+            if let Some((dof, q)) = airborne_load(&ax, &self.zs) {
                 self.rhs[m + dof] += q;
-                self.active.push(a);
-                q - ct * self.zs[dof]
             }
-        };
-        let pa = ax.static_load + extra;
+            return;
+        }
+        let st = step_terms(
+            &ax,
+            &mo,
+            (nm.a0, nm.a1),
+            reader(
+                &self.phi_n,
+                &self.phi_d,
+                &self.phi_dd,
+                a,
+                m,
+                [&self.q, &self.qs, &self.qdds],
+            ),
+            &self.zs,
+        );
+        if st.coupled() {
+            for i in 0..m {
+                let k = a * m + i;
+                self.eta[k] = st.coupling.at(self.phi_n[k], self.phi_d[k], self.phi_dd[k]);
+            }
+            self.kappa[a] = st.kappa;
+            self.active.push(a);
+        }
+        if let Some((dof, q)) = st.vehicle {
+            self.rhs[m + dof] += q;
+        }
         for i in 0..m {
-            self.rhs[i] -= self.phi_n[a * m + i] * pa;
+            self.rhs[i] -= self.phi_n[a * m + i] * st.load;
         }
     }
 
@@ -128,58 +127,74 @@ impl ModalStepper<'_> {
         }
     }
 
-    /// The contact forces of every axle, from the new state.
+    /// The contact forces of every axle, from the new state (an axle not visited at t, far
+    /// off the deck and its approaches, rides level ground).
     fn coupled_forces(&mut self, t: f64) {
-        let p = self.params;
         let m = self.q.len();
-        let dot = |row: &[f64], x: &[f64]| -> f64 { row.iter().zip(x).map(|(a, b)| a * b).sum() };
+        let (p, mesh) = (self.params, self.basis.mesh);
         for a in 0..self.vehicle.axles.len() {
             let ax = self.vehicle.axles[a];
-            let on = self.on[a].is_some();
-            let r = a * m..(a + 1) * m;
-            self.forces[a] = ax.static_load
-                + match ax.contact {
-                    Contact::Force => 0.0,
-                    Contact::Rigid { .. } if !on => 0.0,
-                    Contact::Rigid { mass } => {
-                        let pl = self.traffic.placement(a);
-                        let (v, acc) = (pl.velocity_x(p, t), pl.acceleration_x(p));
-                        let conv = if p.convective { v } else { 0.0 };
-                        let ca = if p.convective { acc } else { 0.0 };
-                        let [_, r1, r2] = self.road_v[a];
-                        let (pn, pd, pdd) = (
-                            &self.phi_n[r.clone()],
-                            &self.phi_d[r.clone()],
-                            &self.phi_dd[r],
-                        );
-                        let wdd = dot(pn, &self.qdd)
-                            + 2.0 * conv * dot(pd, &self.qd)
-                            + conv * conv * dot(pdd, &self.q)
-                            + ca * dot(pd, &self.q)
-                            + v * v * r2
-                            + acc * r1;
-                        mass * wdd
-                    }
-                    Contact::Tyre {
-                        dof,
-                        stiffness,
-                        damping,
-                    } if on => {
-                        let pl = self.traffic.placement(a);
-                        let v = pl.velocity_x(p, t);
-                        let conv = if p.convective { v } else { 0.0 };
-                        let [rd, r1, _] = self.road_v[a];
-                        let (pn, pd) = (&self.phi_n[r.clone()], &self.phi_d[r]);
-                        let w = dot(pn, &self.q) + rd;
-                        let wd = dot(pn, &self.qd) + conv * dot(pd, &self.q) + v * r1;
-                        stiffness * (w - self.z[dof]) + damping * (wd - self.zd[dof])
-                    }
-                    Contact::Tyre {
-                        dof,
-                        stiffness,
-                        damping,
-                    } => -stiffness * self.z[dof] - damping * self.zd[dof],
+            if self.motion[a].0 != t {
+                let mut mo =
+                    AxleMotion::at(self.traffic, p, self.road, (mesh.start(), mesh.end()), t, a);
+                mo.on_deck = false;
+                self.motion[a] = (t, mo);
+            }
+            let mo = &self.motion[a].1;
+            if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+                let u = [&self.q[..], &self.qd, &self.qdd];
+                self.gap[a] = if self.on[a].is_some() {
+                    let read = reader(&self.phi_n, &self.phi_d, &self.phi_dd, a, m, u);
+                    compression(&ax, mo, read, &self.z)
+                } else {
+                    compression(&ax, mo, no_bridge, &self.z)
                 };
+                self.forces[a] = 0.0;
+                continue;
+            }
+            self.forces[a] = if self.on[a].is_some() {
+                let read = reader(
+                    &self.phi_n,
+                    &self.phi_d,
+                    &self.phi_dd,
+                    a,
+                    m,
+                    [&self.q, &self.qd, &self.qdd],
+                );
+                force(&ax, mo, read, &self.z, &self.zd)
+            } else {
+                force(&ax, mo, no_bridge, &self.z, &self.zd)
+            };
         }
+    }
+}
+
+/// ⟨s, u⟩ of axle `a`'s modal rows φₐ, φ'ₐ, φ''ₐ with the modal fields `u` = [y, ẏ, ÿ] (or
+/// their predictors).
+#[inline]
+fn reader<'r>(
+    phi_n: &'r [f64],
+    phi_d: &'r [f64],
+    phi_dd: &'r [f64],
+    a: usize,
+    m: usize,
+    u: [&'r [f64]; 3],
+) -> impl Fn(Shape, Field) -> f64 + 'r {
+    move |s, f| {
+        let row = match s {
+            Shape::N => phi_n,
+            Shape::D => phi_d,
+            Shape::Dd => phi_dd,
+        };
+        let x = match f {
+            Field::Y => u[0],
+            Field::Yd => u[1],
+            Field::Ydd => u[2],
+        };
+        row[a * m..(a + 1) * m]
+            .iter()
+            .zip(x)
+            .map(|(a, b)| a * b)
+            .sum()
     }
 }

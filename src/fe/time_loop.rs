@@ -1,0 +1,67 @@
+//! The one Newmark time loop of the step-by-step methods: direct FE (`stepper.rs`) and FE mode
+//! superposition (`modal_superposition/stepper.rs`) are its two solvers. Per step: advance the
+//! coupled system (predict, solve, correct, contact forces, and with unilateral contact the
+//! step retaken for a change of contact set), then hand the instant to the recorder: tensile
+//! forces, take-offs and landings, energy, the fields. The seed's modal method integrates with
+//! Dormand–Prince instead (`modal/integrator.rs`) but shares the contact module
+//! (`model/contact_kinematics.rs`) and the recorder.
+
+use crate::error::Result;
+use crate::fe::flight::Flight;
+use crate::model::run_params::RunParams;
+use crate::results::recorder::Recorder;
+
+/// What the loop asks of a method.
+pub trait Solver {
+    /// Advance from step − 1 to `step` (t = step dt). Allocates nothing.
+    fn step(&mut self, step: usize) -> Result<()>;
+    /// The contact forces of the instant, compressive positive, N.
+    fn forces(&self) -> &[f64];
+    /// Deck coordinate of axle `a` at time t.
+    fn axle_x(&self, t: f64, a: usize) -> f64;
+    /// The tyres' contact states (`None`: bonded contact).
+    fn flight(&self) -> Option<&Flight>;
+    /// The bridge's mechanical energy.
+    fn energy(&mut self) -> f64;
+    /// Keep the instant of `step` in `rec` (fields, probes, vehicle); an error names where
+    /// the state became non-finite.
+    fn record(&mut self, rec: &mut Recorder, step: usize) -> Result<()>;
+}
+
+/// Run `steps` steps of `solver` from its state at t = 0 into `rec`.
+pub fn run(
+    solver: &mut impl Solver,
+    rec: &mut Recorder,
+    params: &RunParams,
+    steps: usize,
+) -> Result<()> {
+    if params.record_energy {
+        // the bridge starts at rest
+        rec.energy(0.0);
+    }
+    solver.record(rec, 0)?;
+    for step in 1..=steps {
+        crate::progress::step(step);
+        solver.step(step)?;
+        let t = step as f64 * params.dt;
+        for (a, &f) in solver.forces().iter().enumerate() {
+            // only a tensile force is kept (`Recorder::contact_force`)
+            if f < 0.0 {
+                rec.contact_force(a, t, solver.axle_x(t, a), f);
+            }
+        }
+        if let Some(fl) = solver.flight() {
+            for (a, &te) in fl.event_t.iter().enumerate() {
+                if !te.is_nan() {
+                    rec.contact_event(a, te, solver.axle_x(te, a), fl.airborne[a]);
+                }
+            }
+            rec.landing_forces(solver.forces());
+        }
+        if params.record_energy {
+            rec.energy(solver.energy());
+        }
+        solver.record(rec, step)?;
+    }
+    Ok(())
+}

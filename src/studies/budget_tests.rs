@@ -1,0 +1,77 @@
+//! Unit tests of `budget.rs`: the seed run is small, slips are refused, the parts add up.
+use super::*;
+use crate::input::case::{Case, CaseSource};
+
+/// The seed case with `run` (`key = value`) replacing that key of `[run]`.
+fn seed_with(run: &str) -> Scenario {
+    let key = run.split('=').next().unwrap_or("").trim();
+    let text: String = crate::input::case::SEED_CASE
+        .lines()
+        .filter(|l| key.is_empty() || !l.starts_with(&format!("{key} ")))
+        .map(|l| format!("{l}\n"))
+        .collect::<String>()
+        .replace("[run]\n", &format!("[run]\n{run}\n"));
+    let case = Case::parse(&text, CaseSource::File("s.toml".into())).unwrap();
+    Scenario::from_case(&case, None).unwrap()
+}
+
+#[test]
+fn the_seed_run_is_small_and_slips_are_refused_with_the_flag() {
+    let sc = seed_with("");
+    let e = crossing(&sc, Method::Fe, true).unwrap();
+    assert!(e.steps > 4000.0 && e.steps < 6000.0, "{e:?}");
+    assert_eq!(e.check("simulate", false).unwrap(), None);
+    for run in ["after_exit = 1e16", "after_exit = 1e300", "dt = 1e-9"] {
+        let e = crossing(&seed_with(run), Method::Fe, true).unwrap();
+        let msg = e.check("simulate", false).unwrap_err().to_string();
+        assert!(
+            msg.contains("--allow-large") || msg.contains("machine"),
+            "{run}: {msg}"
+        );
+    }
+    let e = crossing(&sc, Method::Modal { modes: 100_000 }, true).unwrap();
+    assert!(e.check("simulate", true).is_err() || e.seconds > MAX_SECONDS);
+    assert!(e.check("simulate", false).is_err());
+    let e = closed_form(&sc, 1_000_000_000).unwrap();
+    assert!(e.check("closed form", false).is_err());
+}
+
+#[test]
+fn a_deck_acceleration_cut_off_adds_its_histories_to_the_memory() {
+    let with = seed_with("");
+    let none = seed_with("acceleration_cutoff_hz = \"none\"");
+    let (a, b) = (
+        crossing(&with, Method::Fe, false).unwrap(),
+        crossing(&none, Method::Fe, false).unwrap(),
+    );
+    // the seed case: 101 nodes and 1 probe over every step, 8 bytes each, plus the
+    // filter's 16 columns over the steps and the mirrored end (4 periods of 30 Hz at
+    // dt = 1 ms: 134 steps)
+    let expected = ((a.steps + 1.0) * (101.0 + 1.0) + (a.steps + 1.0 + 134.0) * 16.0) * 8.0;
+    assert!((a.memory - b.memory - expected).abs() < 1e-6 * expected);
+}
+
+#[test]
+fn a_large_run_is_warned_about_and_the_flag_lifts_the_limit() {
+    let e = Estimate {
+        steps: 1e6,
+        memory: 100.0 * MIB,
+        output: 10.0 * MIB,
+        seconds: 2.0 * WARN_SECONDS,
+    };
+    assert!(e.check("run", false).unwrap().unwrap().contains("large"));
+    let big = Estimate {
+        seconds: 2.0 * MAX_SECONDS,
+        ..e
+    };
+    assert!(big.check("run", false).is_err());
+    assert!(big.check("run", true).unwrap().is_some());
+}
+
+#[test]
+fn sizes_read_in_plain_units() {
+    assert_eq!(bytes(3.0 * MIB), "3 MiB");
+    assert_eq!(bytes(f64::INFINITY), "unbounded");
+    assert_eq!(duration(90.0), "2 min");
+    assert_eq!(duration(f64::INFINITY), "forever");
+}
