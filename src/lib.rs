@@ -49,7 +49,7 @@ pub use model::vehicle::{
 };
 pub use number_text::num;
 pub use results::comfort::ComfortParams;
-pub use results::run_result::RunResult;
+pub use results::run_result::{Extremes, RunResult};
 pub use results::weighting::Weighting;
 pub use studies::run::Prepared;
 pub use studies::sweep::{

@@ -71,49 +71,57 @@ fn two_span(per_span: usize) -> Scenario {
 #[test]
 fn fe_modal_converges_to_direct_fe_on_the_seed_bridge() {
     // the seed half-car at 72 km/h on the seed span (100 elements): relative differences
-    // [probe deflection L2, y_maxmax, m_maxmax, largest sagging M] measured 2026-12-15:
+    // [probe deflection L2, y_maxmax, m_maxmax, largest sagging M]; without the static
+    // correction (measured 2026-12-15) the moment converged as N⁻¹:
     //  4 modes: 1.2e-3 8.6e-4 2.4e-2 2.4e-2
     //  8 modes: 1.1e-4 5.3e-5 1.5e-2 1.5e-2
     // 16 modes: 7.4e-6 8.8e-7 4.3e-3 4.3e-3
     // 32 modes: 3.0e-7 1.3e-8 2.4e-3 2.4e-3
-    // the deflection converges as the modes' static share, ~N⁻³; the moment, a sum of
-    // curvatures, about as N⁻¹ (the mode-displacement method's known rate)
+    // with it (measured 2026-12-23) the quasi-static share is exact and what is left is the
+    // truncated modes' dynamic part, small and of either sign:
+    //  4 modes: 7.7e-5 3.2e-5 6.0e-4 6.0e-4
+    //  8 modes: 2.0e-6 3.6e-7 2.3e-6 2.3e-6
+    // 16 modes: 2.5e-7 1.8e-7 2.8e-5 2.8e-5
+    // 32 modes: 8.1e-9 7.9e-9 2.6e-6 2.6e-6
     let sc = samples::seed_scenario(Some(72.0)).unwrap();
     let fe = sc.run_with(Method::Fe).unwrap();
     let mut last = [f64::INFINITY; 4];
     for n in [4, 8, 16, 32] {
         let d = against_fe(&sc, &fe, n);
         eprintln!("seed {n} modes: {}", show(&d));
-        assert!(
-            d[0] < last[0] && d[1] < last[1] && d[2] < last[2],
-            "{n}: {d:?}"
-        );
+        // the deflection converges as the modes' static share, ~N⁻³
+        assert!(d[0] < last[0], "{n}: {d:?}");
+        // the moment: within 1.5e-3 at 4 modes, 1e-4 from 8 on (the mode-displacement
+        // sum was 2.4e-3 off at 32)
+        let bound = if n == 4 { 1.5e-3 } else { 1e-4 };
+        assert!(d[2] < bound && d[3] < bound, "{n}: {d:?}");
         last = d;
     }
-    assert!(
-        last[0] < 1e-6 && last[1] < 1e-7 && last[2] < 5e-3,
-        "{last:?}"
-    );
+    assert!(last[0] < 3e-8 && last[1] < 3e-8, "{last:?}");
 }
 
 #[test]
 fn fe_modal_converges_to_direct_fe_on_a_two_span_continuous_bridge() {
-    // measured 2026-12-15 (same columns as the seed test; 60 elements):
-    //  8 modes: 1.3e-3 1.4e-3 3.5e-2 3.5e-2
-    // 16 modes: 5.7e-5 6.6e-5 4.2e-5 4.2e-5
-    // 32 modes: 1.8e-5 2.6e-5 8.7e-3 8.7e-3 (the moment's error changes sign between 16
-    // and 32 modes, so its 16-mode value is a crossing, not the rate)
+    // same columns as the seed test; 60 elements. Without the static correction (measured
+    // 2026-12-15): 8 modes 1.3e-3 1.4e-3 3.5e-2, 16 modes 5.7e-5 6.6e-5 4.2e-5, 32 modes
+    // 1.8e-5 2.6e-5 8.7e-3 (the moment's error changed sign between 16 and 32). With it
+    // (measured 2026-12-23):
+    //  2 modes: 8.1e-4 1.2e-4 8.5e-4
+    //  4 modes: 4.9e-4 1.5e-4 1.8e-4
+    //  8 modes: 2.0e-5 7.3e-6 9.7e-5
+    // 16 modes: 1.4e-6 5.1e-7 4.7e-5
+    // 32 modes: 9.7e-8 3.8e-8 5.9e-7
     let sc = two_span(30);
     let fe = sc.run_with(Method::Fe).unwrap();
     let mut last = [f64::INFINITY; 4];
     for n in [2, 4, 8, 16, 32] {
         let d = against_fe(&sc, &fe, n);
         eprintln!("two-span {n} modes: {}", show(&d));
-        assert!(d[0] < last[0], "{n}: {d:?}");
+        assert!(d[0] < last[0] && d[2] < last[2], "{n}: {d:?}");
         last = d;
     }
     assert!(
-        last[0] < 1e-4 && last[1] < 1e-4 && last[2] < 2e-2,
+        last[0] < 3e-7 && last[1] < 1.2e-7 && last[2] < 2e-6,
         "{last:?}"
     );
 }
@@ -389,6 +397,9 @@ mod allocations {
                 let r = vbi::simulate_fe_modal(&basis, &traffic, &sc.road, &sc.params).unwrap();
                 (allocations() - before, r.times.len())
             };
+            // the first run builds the static correction's table, which the basis keeps for
+            // the others: warm it up, then compare
+            count(150.0);
             let (a_fast, n_fast) = count(200.0);
             let (a_slow, n_slow) = count(100.0);
             assert!(n_slow > n_fast + 100, "{n_fast} vs {n_slow}");
@@ -432,4 +443,67 @@ fn fe_modal_runs_what_direct_fe_runs_with_a_coarse_step() {
     std::fs::remove_file(&case).ok();
     // ten modes carry the seed deflection (README: 7.4e-6 with 16); the coarse step is shared
     assert!((acc[1] / acc[0] - 1.0).abs() < 1e-3, "{acc:?}");
+}
+
+/// A 100 kN force crossing a 20 m span of the seed section (40 elements) at 10 km/h: the
+/// speed parameter v/(2 f1 L) is 0.013 (f1 = 5.27 Hz), so the crossing is all but static and
+/// the closed forms are max |V| → P (the load beside a support) and max |M| = PL/4.
+fn slow_force() -> Scenario {
+    let mut sc = samples::seed_scenario(Some(10.0)).unwrap();
+    sc.bridge.mesh = Mesh::uniform(&[20.0], &samples::SUPPORTS, samples::SECTION, 40);
+    sc.vehicles[0].vehicle = Vehicle::MovingForce(vbi::MovingForce {
+        loads: vec![1e5],
+        offsets: vec![0.0],
+    });
+    sc.params.dt = 2e-3;
+    sc.params.probes = vec![10.0];
+    sc
+}
+
+/// Largest |value| over an envelope.
+fn envelope_peak(range: &[vbi::Extremes]) -> f64 {
+    range
+        .iter()
+        .fold(0.0f64, |a, e| a.max(e.max.abs()).max(e.min.abs()))
+}
+
+#[test]
+fn fe_modal_shear_and_moment_carry_the_static_correction() {
+    // issue 26 item 12: the mode-displacement shear was 16 % high with 10 modes. With the
+    // static correction (mode acceleration: the modes' quasi-static share replaced by K⁻¹F)
+    // the quasi-static crossing is exact whatever the basis, so fe-modal's envelopes are
+    // direct FE's up to the dynamic part the truncated modes carry.
+    // measured 2026-12-23, relative to direct FE [max |V|, max |M|, max |w|]; without the
+    // correction 10 modes gave 6.7e-2 3.6e-2 1.5e-4 and 20 modes 7.4e-2 1.5e-2 1.7e-5:
+    //  3 modes: 4.2e-4 3.2e-5 4.2e-6
+    // 10 modes: 2.6e-5 1.2e-5 2.9e-8
+    // 20 modes: 5.9e-5 1.4e-7 1.7e-9
+    let sc = slow_force();
+    let fe = sc.run_with(Method::Fe).unwrap();
+    let (p, l) = (1e5, 20.0);
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    // direct FE against the closed forms: only the small dynamic increment apart
+    let (v_fe, m_fe) = (
+        envelope_peak(&fe.shear_range),
+        envelope_peak(&fe.moment_range),
+    );
+    assert!(rel(v_fe, p) < 0.02, "FE max |V| {v_fe} against P {p}");
+    assert!(
+        rel(m_fe, p * l / 4.0) < 0.02,
+        "FE max |M| {m_fe} against PL/4"
+    );
+    for n in [3, 10, 20] {
+        let r = sc.run_with(fe_modal(n)).unwrap();
+        let d = [
+            rel(envelope_peak(&r.shear_range), v_fe),
+            rel(envelope_peak(&r.moment_range), m_fe),
+            rel(
+                envelope_peak(&r.deflection_range),
+                envelope_peak(&fe.deflection_range),
+            ),
+        ];
+        eprintln!("slow force, {n} modes: {}", show(&d));
+        let bound = if n < 10 { 1e-3 } else { 2e-4 };
+        assert!(d.iter().all(|&e| e < bound), "{n} modes: {d:?}");
+    }
 }

@@ -6,6 +6,7 @@
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::cutoff;
+use crate::fe::modal_superposition::residual_table;
 use crate::fe::modes::{self, ModeParams};
 use crate::model::mesh::Mesh;
 use crate::model::run_params::AccelerationCutoff;
@@ -32,6 +33,8 @@ pub struct ModalBridge<'a> {
     /// the frequency up to which the basis holds every mode, Hz: the `--cutoff`, or the
     /// highest of `--modes N`; infinite when it holds every mode of the mesh
     pub edge_hz: f64,
+    /// the static correction's residual table, kept for the runs that read the same points
+    pub residual: residual_table::KeptTable,
 }
 
 impl<'a> ModalBridge<'a> {
@@ -109,6 +112,7 @@ impl<'a> ModalBridge<'a> {
             damping,
             diagonal_damping,
             lowest_hz: freq.iter().take(3).copied().collect(),
+            residual: Default::default(),
         })
     }
 

@@ -9,7 +9,9 @@
 //! direct FE (`tests/fe_modal.rs`).
 
 pub mod basis;
+pub mod residual_table;
 pub mod sampler;
+pub mod static_correction;
 pub mod stepper;
 
 use crate::error::{Result, VbiError};
@@ -43,7 +45,7 @@ pub fn simulate_fe_modal(
         // the step must resolve the cut-off (as the low-pass of direct FE asks)
         crate::results::lowpass::check_step(fc, params.dt)?;
     }
-    let sampler = ModalSampler::new(basis, params, basis.modes_up_to(cutoff))?;
+    let sampler = ModalSampler::new(basis, params, basis.modes_up_to(cutoff), steps)?;
     let stepper = ModalStepper::new(basis, traffic, road, params)?;
     let n_snap = steps
         .checked_div(params.snapshot_every)
@@ -64,7 +66,7 @@ pub fn simulate_fe_modal(
 /// fe-modal as the time loop's solver: the reduced stepper and the sampler of its modes.
 struct FeModalRun<'a> {
     stepper: ModalStepper<'a>,
-    sampler: ModalSampler,
+    sampler: ModalSampler<'a>,
 }
 
 impl Solver for FeModalRun<'_> {
@@ -96,12 +98,12 @@ impl Solver for FeModalRun<'_> {
 /// Keep one instant; a non-finite field names the point and the step.
 fn record(
     s: &ModalStepper<'_>,
-    sampler: &mut ModalSampler,
+    sampler: &mut ModalSampler<'_>,
     rec: &mut Recorder,
     step: usize,
 ) -> Result<()> {
     let t = step as f64 * s.nm.dt;
-    sampler.sample(rec, &s.q, &s.qd, &s.qdd, &s.loads);
+    sampler.sample(rec, &s.q, &s.qd, &s.qdd, &s.loads)?;
     let sample = VehicleSample {
         z: &s.z,
         zd: &s.zd,

@@ -8,11 +8,15 @@
 //! are added the field tends to direct FE's (`tests/fe_modal.rs`); the plain
 //! mode-displacement sum Σ qᵢ Kₑφᵢ would tend to Kₑy instead, which misses the load's share
 //! on the loaded element. Off the nodes: the element interpolation of y (`fe::probe`), as in
-//! FE. The acceleration sums the modes up to the cut-off only (modal truncation).
+//! FE. Deflection, moment and shear carry the static correction (`static_correction.rs`):
+//! the displacement part is read with q − Λ⁻¹ΦᵀF, and K⁻¹F's own fields are added. The
+//! acceleration sums the modes up to the cut-off only (modal truncation).
 
 use crate::error::Result;
 use crate::fe::modal_superposition::basis::ModalBridge;
+use crate::fe::modal_superposition::static_correction::StaticCorrection;
 use crate::fe::probe::Probe;
+use crate::fe::quasi_static::MAX_TABLE_FLOATS;
 use crate::fe::recovery::{PointLoad, Recovery};
 use crate::model::run_params::RunParams;
 use crate::results::recorder::{ProbeSample, Recorder};
@@ -95,7 +99,7 @@ struct Nodal {
 
 /// The probes and the envelope grid of one fe-modal run.
 #[derive(Debug)]
-pub struct ModalSampler {
+pub struct ModalSampler<'a> {
     nm: usize,
     /// modes counted in the acceleration (the first `na` of the basis)
     na: usize,
@@ -109,16 +113,19 @@ pub struct ModalSampler {
     loaded: bool,
     pub points: Vec<f64>,
     histories: bool,
+    /// `None`: supports with a rigid-body mode, which keep the mode-displacement fields
+    correction: Option<StaticCorrection<'a>>,
 }
 
-impl ModalSampler {
+impl<'a> ModalSampler<'a> {
     /// Tables for `params`' probes and envelope points; the acceleration sums the first
-    /// `accel_modes` modes.
+    /// `accel_modes` modes; `steps` decides how the static correction is made.
     pub fn new(
-        basis: &ModalBridge<'_>,
+        basis: &'a ModalBridge<'a>,
         params: &RunParams,
         accel_modes: usize,
-    ) -> Result<ModalSampler> {
+        steps: usize,
+    ) -> Result<ModalSampler<'a>> {
         let (mesh, sys, nm) = (basis.mesh, basis.sys, basis.count());
         let n = sys.size();
         let probes = Probe::all(mesh, sys, &params.probes)?;
@@ -156,6 +163,9 @@ impl ModalSampler {
             pt.fill(i, nm, &probes, &shape, &parts);
             ft.fill(i, nm, &grid, &shape, &parts);
         }
+        let xs: Vec<f64> = params.probes.iter().chain(&points).copied().collect();
+        let at = probes.iter().chain(&grid).cloned().collect();
+        let correction = StaticCorrection::new(basis, at, &xs, steps, MAX_TABLE_FLOATS)?;
         Ok(ModalSampler {
             nm,
             na: accel_modes.min(nm),
@@ -167,6 +177,7 @@ impl ModalSampler {
             loaded: false,
             points,
             histories: params.histories,
+            correction,
         })
     }
 
@@ -179,7 +190,7 @@ impl ModalSampler {
         qd: &[f64],
         qdd: &[f64],
         loads: &[PointLoad],
-    ) {
+    ) -> Result<()> {
         let (nm, na) = (self.nm, self.na);
         let (lm, lv) = (&mut self.loads.m[0], &mut self.loads.v[0]);
         if !loads.is_empty() {
@@ -194,11 +205,24 @@ impl ModalSampler {
         self.state[..nm].copy_from_slice(q);
         self.state[nm..2 * nm].copy_from_slice(qd);
         self.state[2 * nm..].copy_from_slice(qdd);
+        // the static correction (none without a load: F = 0)
+        let corrected = match &mut self.correction {
+            Some(c) if !loads.is_empty() => {
+                c.update(loads, &mut self.state[..nm], &mut self.recovery)?;
+                true
+            }
+            _ => false,
+        };
+        let correction = self.correction.as_ref().filter(|_| corrected);
+        let stat = |k: usize| correction.map_or((0.0, 0.0, 0.0), |c| c.at(k));
         let state = &self.state;
+        let qs = &state[..nm];
         if self.histories {
             let t = &self.probes;
             for (k, s) in rec.probes.iter_mut().enumerate() {
-                let (w, m, v) = t.read(k, nm, q, state, &self.loads);
+                let (w, m, v) = t.read(k, nm, qs, state, &self.loads);
+                let (ws, ms, vs) = stat(k);
+                let (w, m, v) = (w + ws, m + ms, v + vs);
                 let wr = &t.w[k * nm..(k + 1) * nm];
                 *s = ProbeSample {
                     w,
@@ -209,13 +233,15 @@ impl ModalSampler {
                 };
             }
         }
-        let t = &self.field;
+        let (t, np) = (&self.field, self.probes.node.len());
         for k in 0..self.points.len() {
-            let (w, m, v) = t.read(k, nm, q, state, &self.loads);
-            rec.field_w[k] = w;
-            rec.field_m[k] = m;
-            rec.field_v[k] = v;
+            let (w, m, v) = t.read(k, nm, qs, state, &self.loads);
+            let (ws, ms, vs) = stat(np + k);
+            rec.field_w[k] = w + ws;
+            rec.field_m[k] = m + ms;
+            rec.field_v[k] = v + vs;
             rec.field_a[k] = dot(&t.w[k * nm..k * nm + na], &qdd[..na]);
         }
+        Ok(())
     }
 }
