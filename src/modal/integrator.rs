@@ -233,7 +233,8 @@ fn reader<'r>(shapes: &'r [[f64; 4]], u: [&'r [f64]; 3]) -> impl Fn(Shape, Field
 
 /// The contact force (compressive positive) of axle `a` at t; `shapes` is scratch for the
 /// modes at its point. At t = 0 the vehicle stands in static equilibrium on an undeformed,
-/// level deck.
+/// level deck or approach: each tyre carries its static load, as in direct FE (on an
+/// approach the road's slope under the axle once added c_t v r' to the first sample).
 #[allow(clippy::too_many_arguments)]
 fn contact_force(
     basis: &ModalBasis,
@@ -247,6 +248,9 @@ fn contact_force(
 ) -> f64 {
     let ax = &traffic.system.axles[a];
     let mut m = motion(basis, traffic, road, params, t, a);
+    if t <= 0.0 {
+        m.road = [0.0; 3];
+    }
     if !m.on_deck {
         return force(ax, &m, no_bridge, s.z, s.zd);
     }
@@ -255,7 +259,6 @@ fn contact_force(
             *p = basis.shape(i + 1, m.x);
         }
     } else {
-        m.road = [0.0; 3];
         shapes.iter_mut().for_each(|p| *p = [0.0; 4]);
     }
     force(ax, &m, reader(shapes, [s.q, s.qd, s.qdd]), s.z, s.zd)
