@@ -10,10 +10,10 @@
 //!
 //! The base case: a 20 m simply supported span (E I = 8.1e9 N m², ρ = 5000 kg/m, f1 = 5.0 Hz,
 //! ζ1 = 0.95 % from c = 3000 N s/m²) in 20 elements, 72 km/h, 0.5 s after the exit, probes at
-//! L/2 and L/4. dt = 2.5e-4 s: at dt = 1e-3 the modal method, whose Dormand–Prince step is
-//! accurate to 1e-8, differs from direct FE by Newmark's own period error (6.3e-4 on the
-//! half-car's deflection with 16 modes, 5.5e-5 at dt/4; fe-modal, on the same Newmark grid,
-//! does not see it). Both modal methods use `MODES` modes; bounds are about 2–3× the
+//! L/2 and L/4. dt = 2.5e-4 s: at dt = 1e-3 the modal method, whose Dormand–Prince step runs
+//! at a relative tolerance of 1e-10, differs from direct FE by Newmark's period error (6.3e-4
+//! on the half-car's deflection with 16 modes, 5.5e-5 at dt/4; fe-modal, on the same Newmark
+//! grid, does not see it). Both modal methods use `MODES` modes; bounds are about 2–3× the
 //! difference measured on 2026-12-23 (given beside each).
 
 use std::path::Path;
