@@ -21,7 +21,10 @@ pub mod samples;
 mod studies;
 
 // The API: the types a study is built from, and the function families by name.
-pub use error::{Result, VbiError, EXIT_INTERRUPTED, EXIT_WRITE};
+pub use error::{
+    Library, Message, Param, Piece, Result, Value, VbiError, Worded, Wording, EXIT_INTERRUPTED,
+    EXIT_WRITE, LIBRARY,
+};
 pub use fe::assembly::BridgeSystem;
 pub use fe::coupled::{simulate, simulate_prepared};
 pub use fe::factor::SpdFactor;
@@ -36,7 +39,7 @@ pub use modal::dopri::DopriParams;
 pub use modal::integrator::{simulate_modal, simulate_modal_traffic, ModalBasis};
 pub use model::direction::Direction;
 pub use model::mesh::{Beam, Mesh, Section};
-pub use model::method_choice::{choose_method, ArgStyle};
+pub use model::method_choice::choose_method;
 pub use model::road::Road;
 pub use model::run_params::{ContactModel, RunParams};
 pub use model::scenario::{

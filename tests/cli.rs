@@ -180,6 +180,65 @@ fn usage_errors_exit_2() {
     assert_eq!(vbi(&["modes", "/no/such/case.toml"]).0, 2);
 }
 
+/// The library names an argument by its parameter (tests/parameter_names.rs); the CLI spells
+/// it as its flag, word for word as before the library stopped spelling flags (issue 25).
+#[test]
+fn errors_name_the_flags_of_the_command_line() {
+    let d = scratch("flags");
+    let out = d.join("o");
+    let out = out.to_str().unwrap();
+    for (args, expect) in [
+        (
+            &["simulate", "--method", "fe-modal", "--modes", "0"][..],
+            "error: usage: --modes must be at least 1",
+        ),
+        // the seed: 101 nodes of 2 DOFs less the two pinned deflections, 200 free DOFs
+        (
+            &["simulate", "--method", "fe-modal", "--modes", "500"],
+            "error: usage: --modes 500: the mesh has 200 free DOFs, so at most 200 modes",
+        ),
+        // the seed span's f1 = 0.2108 Hz
+        (
+            &["simulate", "--method", "fe-modal", "--cutoff", "0.1"],
+            "error: usage: --cutoff 0.1 Hz is below the bridge's first natural frequency",
+        ),
+        (
+            &["simulate", "--method", "fe", "--modal-damping", "0.02"],
+            "error: usage: --modal-damping 0.02 applies to --method fe-modal only, not to --method fe",
+        ),
+        (
+            &["simulate", "--method", "fe-modal"],
+            "error: usage: --method fe-modal needs --modes N (the lowest N FE modes) or --cutoff HZ (every mode up to HZ)",
+        ),
+        (&["modes", "--count", "0"], "error: usage: --count must be at least 1"),
+        (
+            &["sweep", "--from", "80", "--to", "60"],
+            "error: usage: speed range --from 80 --to 60 --step 1: expected 0 < from < to",
+        ),
+    ] {
+        let mut args = args.to_vec();
+        args.extend(["--out", out]);
+        let (code, _, stderr) = vbi(&args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+        assert!(!stderr.contains('`'), "{args:?}: {stderr}");
+    }
+    // 5.15e6 steps of the seed, about 5.5 GiB of histories: over the 4 GiB memory limit, and
+    // without the cut-off's kept accelerations under the machine's memory (as in
+    // python/tests/test_runs.py)
+    let case = d.join("fine.toml");
+    let fine = vbi::SEED_CASE.replacen("dt = 0.001", "dt = 1e-6", 1);
+    let fine = fine.replacen("[run]\n", "[run]\nacceleration_cutoff_hz = \"none\"\n", 1);
+    std::fs::write(&case, fine).unwrap();
+    let (code, _, stderr) = vbi(&["simulate", case.to_str().unwrap(), "--out", out]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("pass --allow-large to run it anyway"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn simulate_writes_history_envelope_and_summary() {
     let d = scratch("sim");

@@ -9,10 +9,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
-use vbi::VbiError;
 use vbi::{output, tables};
 use vbi::{BridgeModel, Method, Scenario};
 use vbi::{Case, CaseSource};
+use vbi::{Param, VbiError, Wording};
 
 mod study;
 
@@ -71,9 +71,40 @@ fn internal_error(py: Python<'_>, message: &str) -> PyErr {
     )
 }
 
-/// The CLI's message, in the exception class of its kind; input errors carry file, line, key.
+/// Python's spelling of the library's parameters: `modes=3`, `method="fe"`, `allow_large=True`.
+struct Keywords;
+
+/// The keyword argument that sets `p` (the library's name where Python takes it by that name).
+fn keyword(p: Param) -> &'static str {
+    match p {
+        Param::Out => "dir",
+        Param::Suite => "suite_dir",
+        other => other.name(),
+    }
+}
+
+impl Wording for Keywords {
+    fn name(&self, p: Param) -> String {
+        keyword(p).into()
+    }
+    fn set(&self, p: Param, value: &str, quoted: bool) -> String {
+        match quoted {
+            true => format!("{}={value:?}", keyword(p)),
+            false => format!("{}={value}", keyword(p)),
+        }
+    }
+    fn on(&self, p: Param) -> String {
+        format!("{}=True", keyword(p))
+    }
+    fn string(&self, s: &str) -> String {
+        format!("{s:?}")
+    }
+}
+
+/// The library's message with Python's names, in the exception class of its kind; input errors
+/// carry file, line, key.
 fn to_py_err(py: Python<'_>, e: VbiError) -> PyErr {
-    let message = e.to_string().replace("--allow-large", "allow_large=True");
+    let message = e.worded(&Keywords).to_string();
     let obj = |v: &dyn Fn(Python<'_>) -> PyResult<Py<PyAny>>| v(py).unwrap_or_else(|_| py.None());
     match &e {
         VbiError::Input {
@@ -127,7 +158,7 @@ fn to_py_err(py: Python<'_>, e: VbiError) -> PyErr {
 }
 
 fn usage(m: String) -> VbiError {
-    VbiError::Usage(m)
+    VbiError::usage(m)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -451,14 +482,10 @@ fn parse_method(
     modal_damping: Option<f64>,
     warnings: &mut Vec<String>,
 ) -> vbi::Result<Method> {
-    vbi::choose_method(
-        vbi::ArgStyle::Python,
-        method,
-        modes,
-        cutoff_hz,
-        modal_damping,
-        warnings,
-    )
+    let mut ignored = Vec::new();
+    let m = vbi::choose_method(method, modes, cutoff_hz, modal_damping, &mut ignored)?;
+    warnings.extend(ignored.iter().map(|w| w.worded(&Keywords)));
+    Ok(m)
 }
 
 fn columns<'py>(py: Python<'py>, cols: &[tables::Column]) -> PyResult<Bound<'py, PyDict>> {
@@ -622,16 +649,7 @@ fn simulate<'py>(
     })?;
     let history = run.history(py)?;
     let envelope = run.envelope(py)?;
-    Ok((
-        Py::new(py, run)?,
-        history,
-        envelope,
-        summary,
-        warnings
-            .into_iter()
-            .map(|w| w.replace("--allow-large", "allow_large=True"))
-            .collect(),
-    ))
+    Ok((Py::new(py, run)?, history, envelope, summary, warnings))
 }
 
 /// A finished sweep (internal; see vbi.SweepResult).
@@ -658,9 +676,7 @@ impl Sweep {
     ) -> PyResult<usize> {
         detached(py, || {
             if let Some(h) = &history_speeds {
-                vbi::figures::check_history_speeds(h).map_err(|e| {
-                    usage(e.to_string().replace("--history-speeds", "history_speeds"))
-                })?;
+                vbi::figures::check_history_speeds(h)?;
             }
             let out = output::OutputDir::create(&dir, force, &self.inputs)?;
             output::write_all_atomic(&output::sweep_files(
@@ -721,14 +737,7 @@ fn sweep<'py>(
             step_kmh,
             tolerance_kmh,
         };
-        params.validate().map_err(|e| match e {
-            VbiError::Usage(m) => usage(
-                m.replace("--from", "from")
-                    .replace("--to", "to")
-                    .replace("--step", "step"),
-            ),
-            other => other,
-        })?;
+        params.validate()?;
         let sc = Scenario::from_case(case, None)?;
         warnings.extend(sc.warnings.iter().cloned());
         let est = vbi::budget::sweep(
@@ -775,15 +784,7 @@ fn sweep<'py>(
         Ok((sw, summary, warnings))
     })?;
     let table = columns(py, &tables::sweep_table(&sw.res))?;
-    Ok((
-        Py::new(py, sw)?,
-        table,
-        summary,
-        warnings
-            .into_iter()
-            .map(|w| w.replace("--allow-large", "allow_large=True"))
-            .collect(),
-    ))
+    Ok((Py::new(py, sw)?, table, summary, warnings))
 }
 
 /// Natural frequencies and mode shapes, as `vbi modes`: a dict of arrays.
@@ -800,9 +801,7 @@ fn modes<'py>(
             count,
             ..Default::default()
         };
-        params
-            .validate()
-            .map_err(|e| usage(e.to_string().replace("usage: --count", "count")))?;
+        params.validate()?;
         let model = BridgeModel::from_case(case)?;
         let sys = model.assemble()?;
         let (modes, rows) = vbi::modes::frequency_table(&sys, &model.mesh, &params)?;
@@ -867,7 +866,9 @@ fn validate<'py>(
             .flatten()
             .collect();
         if let Some(out) = &report {
-            output::write_atomic(out, |w| w.write_all(validation::report(&rows).as_bytes()))?;
+            output::write_atomic(out, |w| {
+                w.write_all(validation::report(&rows, &Keywords).as_bytes())
+            })?;
         }
         Ok(rows)
     })?;
@@ -883,7 +884,7 @@ fn validate<'py>(
         d.set_item("error", r.error)?;
         d.set_item("tolerance", r.tolerance)?;
         d.set_item("source", &r.source)?;
-        d.set_item("failure", &r.failure)?;
+        d.set_item("failure", r.failure.as_ref().map(|f| f.worded(&Keywords)))?;
         d.set_item("verdict", r.verdict())?;
         list.append(d)?;
     }

@@ -45,7 +45,7 @@ fn read_manifest(dir: &Path) -> Result<serde_json::Value> {
     if !mpath.exists() {
         return Err(bad(
             dir,
-            "no manifest.json: expected the --out directory of a finished `vbi study` shard",
+            "no manifest.json: expected the output directory of a finished `vbi study` shard",
         ));
     }
     let text = read_input(&mpath, "manifest")?;
@@ -223,7 +223,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
         for &(line, i, ref row) in &sh.rows {
             if let Some(&o) = owner.get(&i) {
                 return Err(VbiError::Input { file: file.clone(), line: Some(line), key: "task".into(), message: format!(
-                    "task {i} is also in {}: each task must be in one shard only (were shards of two --shard K/N splits mixed?)",
+                    "task {i} is also in {}: each task must be in one shard only (were shards of two different K/N splits mixed?)",
                     shards[o].dir.display()
                 )});
             }
@@ -274,8 +274,14 @@ fn missing_message(shards: &[ShardDir], rows: &[(u64, Vec<String>)], total: u64)
             .map(|k| format!("{k}/{n}"))
             .collect();
         if !gone.is_empty() {
-            m.push_str(&format!(": shard{} {} not given (run `vbi study STUDY --shard K/N` for {}, or add its directory)",
-                if gone.len() > 1 { "s" } else { "" }, gone.join(", "), if gone.len() > 1 { "them" } else { "it" }));
+            let (s, them, its) = match gone.len() {
+                1 => ("", "it", "its directory"),
+                _ => ("s", "them", "their directories"),
+            };
+            m.push_str(&format!(
+                ": shard{s} {} not given (run {them}, or add {its})",
+                gone.join(", ")
+            ));
         }
     }
     m

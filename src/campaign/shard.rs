@@ -2,7 +2,7 @@
 //! shard (the tasks with index ≡ K mod N) written as `results.csv` and `manifest.json`.
 
 use crate::campaign::spec::Study;
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use rayon::prelude::*;
 
 /// The results column that holds a time, not a response (printed with six decimals).
@@ -21,9 +21,10 @@ impl Shard {
     /// `"K/N"` with 0 ≤ K < N.
     pub fn parse(s: &str) -> Result<Shard> {
         let bad = || {
-            VbiError::Usage(format!(
-                "--shard {s}: expected K/N with 0 <= K < N (e.g. 0/8), or slurm"
-            ))
+            VbiError::usage(msg![
+                Param::Shard.is(s),
+                ": expected K/N with 0 <= K < N (e.g. 0/8), or slurm"
+            ])
         };
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let (k, n): (u64, u64) = (
@@ -43,14 +44,17 @@ impl Shard {
     pub fn from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Shard> {
         let read = |name: &str, need: bool| -> Result<Option<u64>> {
             match var(name) {
-                None if need => Err(VbiError::Usage(format!(
-                    "--shard slurm: ${name} is not set: run inside an sbatch --array job, or give --shard K/N"
-                ))),
+                None if need => Err(VbiError::usage(msg![
+                    Param::Shard.is("slurm"),
+                    format!(": ${name} is not set: run inside an sbatch --array job, or give "),
+                    Param::Shard.is("K/N")
+                ])),
                 None => Ok(None),
                 Some(v) => v.trim().parse().map(Some).map_err(|_| {
-                    VbiError::Usage(format!(
-                        "--shard slurm: ${name} = {v:?}: expected a whole number"
-                    ))
+                    VbiError::usage(msg![
+                        Param::Shard.is("slurm"),
+                        format!(": ${name} = {v:?}: expected a whole number")
+                    ])
                 }),
             }
         };
@@ -60,10 +64,14 @@ impl Shard {
         let step = read("SLURM_ARRAY_TASK_STEP", false)?.unwrap_or(1);
         let max = read("SLURM_ARRAY_TASK_MAX", false)?;
         let uneven = || {
-            VbiError::Usage(format!(
-                "--shard slurm: task {id} of an array of {count} tasks from {min} to {} by {step} is not evenly spaced: use --array=MIN-MAX or MIN-MAX:STEP, or give --shard K/N",
-                max.map_or("?".into(), |m| m.to_string())
-            ))
+            VbiError::usage(msg![
+                Param::Shard.is("slurm"),
+                format!(
+                    ": task {id} of an array of {count} tasks from {min} to {} by {step} is not evenly spaced: use --array=MIN-MAX or MIN-MAX:STEP, or give ",
+                    max.map_or("?".into(), |m| m.to_string())
+                ),
+                Param::Shard.is("K/N")
+            ])
         };
         if step == 0 || count == 0 {
             return Err(uneven());
@@ -75,18 +83,22 @@ impl Shard {
             return Err(uneven());
         }
         let off = id.checked_sub(min).ok_or_else(|| {
-            VbiError::Usage(format!(
-                "--shard slurm: task id {id} is below the array's minimum {min}"
-            ))
+            VbiError::usage(msg![
+                Param::Shard.is("slurm"),
+                format!(": task id {id} is below the array's minimum {min}")
+            ])
         })?;
         if off % step != 0 {
             return Err(uneven());
         }
         Shard::parse(&format!("{}/{count}", off / step)).map_err(|_| {
-            VbiError::Usage(format!(
-                "--shard slurm: task {id} (minimum {min}, step {step}) of {count}: expected an array of {count} tasks, e.g. --array=0-{}",
-                count.saturating_sub(1)
-            ))
+            VbiError::usage(msg![
+                Param::Shard.is("slurm"),
+                format!(
+                    ": task {id} (minimum {min}, step {step}) of {count}: expected an array of {count} tasks, e.g. --array=0-{}",
+                    count.saturating_sub(1)
+                )
+            ])
         })
     }
 

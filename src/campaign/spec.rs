@@ -208,7 +208,7 @@ impl Study {
     /// mixed radix of the grid sizes (in the file's order, the last key fastest).
     pub fn params(&self, index: u64) -> Result<Vec<f64>> {
         if index >= self.tasks() {
-            return Err(VbiError::Usage(format!(
+            return Err(VbiError::usage(format!(
                 "task {index}: the study has tasks 0 to {}",
                 self.tasks().saturating_sub(1)
             )));

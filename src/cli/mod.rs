@@ -30,6 +30,9 @@ mod simulate;
 mod study;
 mod sweep;
 mod validate;
+mod wording;
+
+use wording::Flags;
 
 #[derive(Parser)]
 #[command(
@@ -127,7 +130,7 @@ pub fn main() -> ExitCode {
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            note!("error: {e}");
+            note!("error: {}", e.worded(&Flags));
             ExitCode::from(e.exit_code() as u8)
         }
     }
@@ -196,16 +199,9 @@ fn parse_method(
     modal_damping: Option<f64>,
 ) -> Result<Method> {
     let mut warnings = Vec::new();
-    let m = vbi::choose_method(
-        vbi::ArgStyle::Cli,
-        method,
-        modes,
-        cutoff,
-        modal_damping,
-        &mut warnings,
-    )?;
+    let m = vbi::choose_method(method, modes, cutoff, modal_damping, &mut warnings)?;
     for w in warnings {
-        note!("warning: {w}");
+        note!("warning: {}", w.worded(&Flags));
     }
     Ok(m)
 }

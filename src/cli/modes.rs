@@ -50,7 +50,7 @@ impl Args {
         }
         if let (Some(a), Some(b)) = (&out, &shapes) {
             if a == b {
-                return Err(VbiError::Usage(format!(
+                return Err(VbiError::usage(format!(
                     "--out and --shapes are both {}: give two files",
                     a.display()
                 )));

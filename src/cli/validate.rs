@@ -49,7 +49,11 @@ impl Args {
         );
         for r in &rows {
             if let Some(f) = &r.failure {
-                say!("{:<22} ERROR: {}", r.case, vbi::diagnostics::printable(f));
+                say!(
+                    "{:<22} ERROR: {}",
+                    r.case,
+                    vbi::diagnostics::printable(&f.worded(&super::Flags))
+                );
                 continue;
             }
             say!(
@@ -65,7 +69,9 @@ impl Args {
                 r.verdict()
             );
         }
-        output::write_atomic(&out, |w| w.write_all(validation::report(&rows).as_bytes()))?;
+        output::write_atomic(&out, |w| {
+            w.write_all(validation::report(&rows, &super::Flags).as_bytes())
+        })?;
         let errors = rows.iter().filter(|r| r.failure.is_some()).count();
         let failed = rows.iter().filter(|r| !r.passed()).count() - errors;
         let checks = rows.len() - errors;

@@ -116,7 +116,7 @@ impl<'a> PreparedBridge<'a> {
     pub fn factor_for(&self, params: &RunParams) -> Result<SpdFactor> {
         let nm = Newmark::new(params.beta, params.gamma, params.dt)?;
         if nm != self.nm || params.refine != self.refine_setting {
-            return Err(VbiError::Usage(format!(
+            return Err(VbiError::usage(format!(
                 "the bridge was prepared for dt = {} s, beta = {}, gamma = {}, not for this run's dt = {} s, beta = {}, gamma = {}",
                 self.nm.dt, self.nm.beta, self.nm.gamma, params.dt, params.beta, params.gamma
             )));

@@ -2,7 +2,7 @@
 //! span (seed eq. 24), exact clamped-family eigenfunctions (`eigenfunctions.rs`), or on a
 //! simply supported Timoshenko beam the sine modes of both branches (`shear.rs`).
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::modal::eigenfunctions::{ModeFamily, ModeShape};
 use crate::modal::shear::ShearModes;
 use crate::model::mesh::Mesh;
@@ -38,12 +38,14 @@ impl ModalBasis {
     /// The basis for a mesh: a uniform single span with classical ends.
     pub fn for_mesh(mesh: &Mesh, modes: usize) -> Result<ModalBasis> {
         let fail = |why: &str| {
-            Err(VbiError::Usage(format!(
-                "the modal method needs {why}; use --method fe for this bridge"
-            )))
+            Err(VbiError::usage(msg![
+                format!("the modal method needs {why}; use "),
+                Param::Method.is_str("fe"),
+                " for this bridge"
+            ]))
         };
         if modes == 0 {
-            return Err(VbiError::Usage("--modes must be at least 1".into()));
+            return Err(VbiError::usage(msg![Param::Modes, " must be at least 1"]));
         }
         if !mesh.is_uniform() {
             return fail("a uniform section");

@@ -14,7 +14,7 @@
 //! ½∫c ẇ² dx and the axle loads act on w alone, as before. The moment is M = −EI ψ′ and the
 //! shear V = κGA (w′ − ψ).
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::model::mesh::{Beam, Mesh};
 use crate::model::support::Support;
 use crate::reference::timoshenko::SimplySupported;
@@ -38,10 +38,13 @@ impl ShearModes {
         };
         let ends = (mesh.supports[0].1, mesh.supports[mesh.supports.len() - 1].1);
         if ends != (Support::Pinned, Support::Pinned) {
-            return Err(VbiError::Usage(format!(
-                "the modal method supports a Timoshenko beam only on a simply supported (pinned–pinned) span, where the sine modes are exact; this one is {}–{}: use --method fe",
-                ends.0, ends.1
-            )));
+            return Err(VbiError::usage(msg![
+                format!(
+                    "the modal method supports a Timoshenko beam only on a simply supported (pinned–pinned) span, where the sine modes are exact; this one is {}–{}: use ",
+                    ends.0, ends.1
+                ),
+                Param::Method.is_str("fe")
+            ]));
         }
         let beam = SimplySupported {
             length: mesh.length(),

@@ -135,7 +135,7 @@ impl RunParams {
             return Err(VbiError::input(
                 "",
                 "run.contact",
-                format!("= \"unilateral\" is not supported by {what}: use the FE methods (--method fe or fe-modal), or run.contact = \"bonded\""),
+                format!("= \"unilateral\" is not supported by {what}: use the FE methods (fe or fe-modal), or run.contact = \"bonded\""),
             ));
         }
         Ok(())

@@ -50,7 +50,7 @@ impl FromStr for Weighting {
             "wk" => Ok(Weighting::Wk),
             "wd" => Ok(Weighting::Wd),
             "we" => Ok(Weighting::We),
-            _ => Err(VbiError::Usage(format!(
+            _ => Err(VbiError::usage(format!(
                 "weighting `{s}`: expected wk (vertical), wd (horizontal) or we (rotational)"
             ))),
         }

@@ -11,7 +11,7 @@
 //!   Temporaries are registered so an interrupt can remove them ([`remove_temporaries`]), and
 //!   those of a dead process are removed by the next run.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -143,18 +143,20 @@ fn is_input(path: &Path, inputs: &[PathBuf]) -> Option<PathBuf> {
 pub fn check_output_file(path: &Path, force: bool, inputs: &[PathBuf]) -> Result<()> {
     let shown = path.display();
     if let Some(i) = is_input(path, inputs) {
-        return Err(VbiError::Usage(format!(
+        return Err(VbiError::usage(format!(
             "output {shown} is an input of this run ({}): refusing to overwrite it, choose another path",
             i.display()
         )));
     }
     match target(path).map_err(|e| VbiError::write(path, e))? {
-        Target::Dir => Err(VbiError::Usage(format!(
+        Target::Dir => Err(VbiError::usage(format!(
             "output {shown} is a directory: expected a file name"
         ))),
-        Target::Regular(_) if !force => Err(VbiError::Usage(format!(
-            "output {shown} exists: pass --force to replace it, or choose another path"
-        ))),
+        Target::Regular(_) if !force => Err(VbiError::usage(msg![
+            format!("output {shown} exists: pass "),
+            Param::Force.on(),
+            " to replace it, or choose another path"
+        ])),
         _ => Ok(()),
     }
 }
@@ -198,7 +200,7 @@ pub fn write_atomic(
     let fail = |e| VbiError::write(path, e);
     let real = match target(path).map_err(fail)? {
         Target::Dir => {
-            return Err(VbiError::Usage(format!(
+            return Err(VbiError::usage(format!(
                 "output {} is a directory: expected a file name",
                 path.display()
             )))

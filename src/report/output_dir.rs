@@ -1,7 +1,7 @@
 //! An output directory written whole (see `output`): filled as a hidden sibling, swapped into
 //! place on success, kept from a second writer by an advisory lock.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Message, Param, Result, VbiError};
 use crate::report::output::{
     register, remove_any, remove_stale, restore_stale, short_name, sibling, unregister,
     write_atomic,
@@ -27,7 +27,9 @@ impl OutputDir {
     /// by a live process is an error, a dead one's lock and temporaries are removed.
     pub fn create(target: &Path, force: bool, inputs: &[PathBuf]) -> Result<OutputDir> {
         let shown = target.display().to_string();
-        let usage = |m: String| VbiError::Usage(format!("output directory {shown} {m}"));
+        let usage = |m: Message| {
+            VbiError::usage(Message::from(format!("output directory {shown} ")).then(m))
+        };
         // an absolute target with a plain last component (`--out .` works too)
         let target = if target.exists() {
             std::fs::canonicalize(target).map_err(|e| VbiError::write(target, e))?
@@ -51,10 +53,13 @@ impl OutputDir {
         for i in inputs {
             if let Ok(c) = std::fs::canonicalize(i) {
                 if c.starts_with(&target) {
-                    return Err(usage(format!(
-                        "holds an input of this run ({}): choose another --out",
-                        i.display()
-                    )));
+                    return Err(usage(msg![
+                        format!(
+                            "holds an input of this run ({}): choose another ",
+                            i.display()
+                        ),
+                        Param::Out
+                    ]));
                 }
             }
         }
@@ -94,10 +99,12 @@ impl OutputDir {
                 .flatten()
                 .collect();
             if !entries.is_empty() && !force {
-                return Err(usage(
-                    "exists and is not empty: pass --force to replace it, or choose another --out"
-                        .into(),
-                ));
+                return Err(usage(msg![
+                    "exists and is not empty: pass ",
+                    Param::Force.on(),
+                    " to replace it, or choose another ",
+                    Param::Out
+                ]));
             }
             let foreign = foreign_entries(&out.target)?;
             if let Some(first) = foreign.first() {
@@ -110,10 +117,15 @@ impl OutputDir {
                 } else {
                     format!("it has no {RECORD}, vbi's list of the files it wrote there")
                 };
-                return Err(usage(format!(
-                    "holds files vbi did not write ({}{more}; {why}): --force replaces only a directory of vbi's own outputs; move them or choose another --out",
-                    crate::input::diagnostics::printable(first)
-                )));
+                return Err(usage(msg![
+                    format!(
+                        "holds files vbi did not write ({}{more}; {why}): ",
+                        crate::input::diagnostics::printable(first)
+                    ),
+                    Param::Force.on(),
+                    " replaces only a directory of vbi's own outputs; move them or choose another ",
+                    Param::Out
+                ]));
             }
         }
         remove_any(&out.tmp);

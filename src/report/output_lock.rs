@@ -3,7 +3,7 @@
 //! lock's name, so a lock never exists without its pid: a lock whose process is not running
 //! (or that holds no pid) is stale and taken over at once.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::report::output::pid_alive;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -56,10 +56,13 @@ fn link(mine: &Path, lock: &Path, shown: &str) -> Result<()> {
                     .and_then(|s| s.trim().parse::<u32>().ok());
                 match holder {
                     Some(pid) if pid_alive(pid) => {
-                        return Err(VbiError::Usage(format!(
-                            "output directory {shown} is being written by another vbi (pid {pid}, lock file {}): wait for it to finish, or choose another --out",
-                            lock.display()
-                        )))
+                        return Err(VbiError::usage(msg![
+                            format!(
+                                "output directory {shown} is being written by another vbi (pid {pid}, lock file {}): wait for it to finish, or choose another ",
+                                lock.display()
+                            ),
+                            Param::Out
+                        ]))
                     }
                     // a dead process's lock, or one without a pid (no vbi writes those)
                     _ => {
@@ -75,7 +78,7 @@ fn link(mine: &Path, lock: &Path, shown: &str) -> Result<()> {
             Err(e) => return Err(VbiError::write(lock, e)),
         }
     }
-    Err(VbiError::Usage(format!(
+    Err(VbiError::usage(format!(
         "output directory {shown}: could not take the lock {}",
         lock.display()
     )))

@@ -60,7 +60,7 @@ impl ComfortParams {
                 return bad(
                     "to",
                     format!(
-                        "window --from {} s --to {} s: expected from < to",
+                        "window from {} s to {} s: expected from < to",
                         num(a),
                         num(b)
                     ),

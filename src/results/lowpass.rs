@@ -46,13 +46,13 @@ impl LowPass {
     /// `sample_hz`. Errors when the cut-off is not positive or not below the Nyquist frequency.
     pub fn butterworth(order: usize, cutoff_hz: f64, sample_hz: f64) -> Result<LowPass> {
         if ![2, 4, 6].contains(&order) {
-            return Err(VbiError::Usage(format!(
+            return Err(VbiError::usage(format!(
                 "Butterworth order {order}: expected 2, 4 or 6"
             )));
         }
         let nyquist = 0.5 * sample_hz;
         if !(cutoff_hz > 0.0 && cutoff_hz < nyquist && sample_hz.is_finite()) {
-            return Err(VbiError::Usage(format!(
+            return Err(VbiError::usage(format!(
                 "low-pass cut-off {cutoff_hz} Hz: expected a frequency > 0 Hz and below the Nyquist frequency {nyquist} Hz of samples at {sample_hz} Hz"
             )));
         }

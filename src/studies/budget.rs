@@ -1,17 +1,18 @@
 //! Before a run: estimates of its steps, memory, output size and time, checked against limits,
-//! so that a slip (`--speed 1e-6`, `after_exit = 1e16`, `modal:100000`) is refused with the
-//! numbers and the flag that lifts the limit instead of exhausting the machine.
+//! so that a slip (a speed of 1e-6 km/h, `after_exit = 1e16`, 100000 modes) is refused with the
+//! numbers and the parameter that lifts the limit (`allow_large`) instead of exhausting the
+//! machine.
 //!
 //! The estimates are rough (within a factor of about two); the time assumes about 1e9
 //! floating-point operations per second, calibrated on the FE loop.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::model::scenario::{Method, Scenario};
 
 const GIB: f64 = (1u64 << 30) as f64;
 const MIB: f64 = (1u64 << 20) as f64;
 
-/// Above these a run is refused unless `--allow-large` is given.
+/// Above these a run is refused unless `allow_large`.
 pub const MAX_MEMORY: f64 = 4.0 * GIB;
 pub const MAX_OUTPUT: f64 = 2.0 * GIB;
 pub const MAX_SECONDS: f64 = 3600.0;
@@ -86,7 +87,7 @@ impl Estimate {
         );
         if let Some(total) = physical_memory() {
             if self.memory > total || !self.memory.is_finite() {
-                return Err(VbiError::TooLarge(format!(
+                return Err(VbiError::too_large(format!(
                     "{what} needs an estimated {}, more than this machine's {} of memory: use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes ({ACCEL_HINT})",
                     self.describe(),
                     bytes(total)
@@ -94,11 +95,15 @@ impl Estimate {
             }
         }
         if !over.is_empty() && !allow_large {
-            return Err(VbiError::TooLarge(format!(
-                "{what} needs an estimated {} (over the {} limit; {limits}): pass --allow-large to run it anyway, or use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes ({ACCEL_HINT})",
-                self.describe(),
-                over.join(" and ")
-            )));
+            return Err(VbiError::too_large(msg![
+                format!(
+                    "{what} needs an estimated {} (over the {} limit; {limits}): pass ",
+                    self.describe(),
+                    over.join(" and ")
+                ),
+                Param::AllowLarge.on(),
+                format!(" to run it anyway, or use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes ({ACCEL_HINT})")
+            ]));
         }
         let warn =
             self.memory > WARN_MEMORY || self.output > WARN_OUTPUT || self.seconds > WARN_SECONDS;

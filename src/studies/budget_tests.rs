@@ -23,11 +23,15 @@ fn the_seed_run_is_small_and_slips_are_refused_with_the_flag() {
     assert_eq!(e.check("simulate", false).unwrap(), None);
     for run in ["after_exit = 1e16", "after_exit = 1e300", "dt = 1e-9"] {
         let e = crossing(&seed_with(run), Method::Fe, true).unwrap();
-        let msg = e.check("simulate", false).unwrap_err().to_string();
+        let err = e.check("simulate", false).unwrap_err();
+        let msg = err.to_string();
         assert!(
-            msg.contains("--allow-large") || msg.contains("machine"),
+            (err.params() == [crate::error::Param::AllowLarge]
+                && msg.contains("pass `allow_large = true` to run it anyway"))
+                || msg.contains("machine"),
             "{run}: {msg}"
         );
+        assert!(!msg.contains("--"), "{run}: {msg}");
     }
     let e = crossing(&sc, Method::Modal { modes: 100_000 }, true).unwrap();
     assert!(e.check("simulate", true).is_err() || e.seconds > MAX_SECONDS);

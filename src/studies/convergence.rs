@@ -5,7 +5,7 @@
 //! Science and Engineering*, 1998, §5.4): it needs no exact answer. Where a closed form exists
 //! (frequencies of classical spans) the error against it is reported as well.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::fe::modes::{frequency_table, ModeParams};
 use crate::input::case::Case;
 use crate::model::scenario::{BridgeModel, Method, Scenario};
@@ -93,7 +93,12 @@ pub fn dt_study(case: &Case, dts: &[f64], speed_kmh: Option<f64>) -> Result<Vec<
         let r = sc.run_with(Method::Fe)?;
         let every = (coarse / dt).round() as usize;
         if ((every as f64) * dt - coarse).abs() > 1e-9 * coarse {
-            return Err(VbiError::Usage(format!("--dt {dt}: every step must divide the coarsest ({coarse} s) a whole number of times")));
+            return Err(VbiError::usage(msg![
+                Param::Dts.is(dt),
+                format!(
+                    ": every step must divide the coarsest ({coarse} s) a whole number of times"
+                )
+            ]));
         }
         let history = r.probe_deflection[0]
             .iter()
@@ -148,16 +153,19 @@ pub fn observed_orders_histories(h: &[Vec<f64>], ratio: f64) -> Vec<Option<f64>>
 /// The time steps of the study when none are given, s.
 pub const DEFAULT_DTS: [f64; 3] = [0.004, 0.002, 0.001];
 
-/// `--elements`: at least two meshes, each with twice the elements of the last.
+/// `elements`: at least two meshes, each with twice the elements of the last.
 pub fn check_elements(elements: &[usize]) -> Result<()> {
     if elements.len() < 2 || elements.contains(&0) || elements.windows(2).any(|w| w[1] != 2 * w[0])
     {
-        return Err(VbiError::Usage(format!("--elements {elements:?}: expected at least two meshes, each with twice the elements of the last")));
+        return Err(VbiError::usage(msg![
+            Param::Elements.is(format!("{elements:?}")),
+            ": expected at least two meshes, each with twice the elements of the last"
+        ]));
     }
     Ok(())
 }
 
-/// `--dt`: none, or at least two positive steps, each half the last.
+/// `dts`: none, or at least two positive steps, each half the last.
 pub fn check_dts(dts: &[f64]) -> Result<()> {
     if !dts.is_empty()
         && (dts.len() < 2
@@ -168,9 +176,10 @@ pub fn check_dts(dts: &[f64]) -> Result<()> {
                 .windows(2)
                 .any(|w| (w[1] * 2.0 - w[0]).abs() > 1e-12 * w[0]))
     {
-        return Err(VbiError::Usage(format!(
-            "--dt {dts:?}: expected at least two positive steps, each half the last (s)"
-        )));
+        return Err(VbiError::usage(msg![
+            Param::Dts.is(format!("{dts:?}")),
+            ": expected at least two positive steps, each half the last (s)"
+        ]));
     }
     Ok(())
 }
@@ -180,10 +189,13 @@ pub fn check_element_cap(case: &Case, elements: &[usize]) -> Result<()> {
     let spans = spans(case);
     let finest = elements.iter().copied().max().unwrap_or(0);
     if finest.saturating_mul(spans) > crate::input::case::MAX_ELEMENTS {
-        return Err(VbiError::Usage(format!(
-            "--elements {finest} on {spans} span(s): more than {} elements in all",
-            crate::input::case::MAX_ELEMENTS
-        )));
+        return Err(VbiError::usage(msg![
+            Param::Elements.is(finest),
+            format!(
+                " on {spans} span(s): more than {} elements in all",
+                crate::input::case::MAX_ELEMENTS
+            )
+        ]));
     }
     Ok(())
 }

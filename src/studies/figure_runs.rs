@@ -2,7 +2,7 @@
 //! sweep, and the speeds they are drawn at: histories at three speeds, the SQC equivalent of
 //! the half-car (§5), and waterfalls at the critical speeds and away from them.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::model::mesh::Mesh;
 use crate::model::run_params::RunParams;
 use crate::model::scenario::{Method, Scenario};
@@ -33,12 +33,13 @@ pub struct FigureSpeeds {
     pub non_critical: f64,
 }
 
-/// `--history-speeds`: each a finite speed above 0 km/h.
+/// `history_speeds`: each a finite speed above 0 km/h.
 pub fn check_history_speeds(v: &[f64]) -> Result<()> {
     match v.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-        Some(s) => Err(VbiError::Usage(format!(
-            "--history-speeds: {s} is not a speed above 0 km/h"
-        ))),
+        Some(s) => Err(VbiError::usage(msg![
+            Param::HistorySpeeds,
+            format!(": {s} is not a speed above 0 km/h")
+        ])),
         None => Ok(()),
     }
 }

@@ -2,7 +2,7 @@
 //! superposition (`fe::modal_superposition`) or the seed's modal method (`modal::integrator`),
 //! on a bridge prepared once or for this run.
 
-use crate::error::Result;
+use crate::error::{msg, Param, Result};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::modal_superposition::{simulate_fe_modal, ModalBridge};
 use crate::fe::prepared::PreparedBridge;
@@ -128,10 +128,11 @@ impl Scenario {
             Method::FeModal { modes, damping } => {
                 ModalBridge::new(&self.bridge.mesh, sys, modes, damping)
             }
-            other => Err(crate::error::VbiError::Usage(format!(
-                "a modal basis of FE modes is for --method fe-modal, not {}",
-                other.name()
-            ))),
+            other => Err(crate::error::VbiError::usage(msg![
+                "a modal basis of FE modes is for ",
+                Param::Method.is_str("fe-modal"),
+                format!(", not {}", other.name())
+            ])),
         }
     }
 }

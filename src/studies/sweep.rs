@@ -2,7 +2,7 @@
 //! then a Brent refinement (golden section with parabolic steps) around the grid maxima of
 //! y_maxmax and M_maxmax.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::model::scenario::{Method, Scenario};
 use crate::number_text::num;
 use crate::results::response::{maxima, Maxima};
@@ -40,17 +40,21 @@ impl SweepParams {
             && ok(self.step_kmh)
             && self.to_kmh > self.from_kmh)
         {
-            return Err(VbiError::Usage(format!(
-                "speed range --from {} --to {} --step {}: expected 0 < from < to and step > 0 (km/h)",
-                num(self.from_kmh),
-                num(self.to_kmh),
-                num(self.step_kmh)
-            )));
+            return Err(VbiError::usage(msg![
+                "speed range ",
+                Param::FromKmh.is(num(self.from_kmh)),
+                " ",
+                Param::ToKmh.is(num(self.to_kmh)),
+                " ",
+                Param::StepKmh.is(num(self.step_kmh)),
+                ": expected 0 < from < to and step > 0 (km/h)"
+            ]));
         }
         if (self.to_kmh - self.from_kmh) / self.step_kmh > 100_000.0 {
-            return Err(VbiError::Usage(
-                "more than 100000 speeds: use a larger --step".into(),
-            ));
+            return Err(VbiError::usage(msg![
+                "more than 100000 speeds: use a larger ",
+                Param::StepKmh
+            ]));
         }
         Ok(())
     }

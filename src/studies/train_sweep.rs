@@ -3,7 +3,7 @@
 //! acceleration, deflection and moment, their envelope over the trains, and the resonance
 //! speeds v = f1·D/i (EN 1991-2 eq. 6.9: the coaches excite the bridge at v/D).
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::fe::prepared::PreparedBridge;
 use crate::input::case::Case;
 use crate::model::scenario::{Method, Scenario};
@@ -42,7 +42,12 @@ pub fn trains_named(name: &str) -> Result<Vec<Train>> {
         .filter(|k| k.to_string() == name["hslm-a".len()..])
         .and_then(one)
         .map(|t| vec![t])
-        .ok_or_else(|| VbiError::Usage(format!("--train {name:?}: expected {TRAIN_SETS}")))
+        .ok_or_else(|| {
+            VbiError::usage(msg![
+                Param::Train.is(format!("{name:?}")),
+                format!(": expected {TRAIN_SETS}")
+            ])
+        })
 }
 
 /// The case's scenario with its vehicles replaced by `first`, entering as the case's first

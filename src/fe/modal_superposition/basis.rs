@@ -3,7 +3,7 @@
 //! decide the deck-acceleration cut-off. Built once and shared by every speed of a sweep: it
 //! depends on the bridge only, not on the speed, time step or vehicles.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::cutoff;
 use crate::fe::modes::{self, ModeParams};
@@ -50,9 +50,10 @@ impl<'a> ModalBridge<'a> {
         }
         if let ModalDamping::Ratio(z) = damping {
             if !(z.is_finite() && (0.0..1.0).contains(&z)) {
-                return Err(VbiError::Usage(format!(
-                    "--modal-damping {z}: expected a damping ratio >= 0 and < 1 (0.02 is 2 %)"
-                )));
+                return Err(VbiError::usage(msg![
+                    Param::ModalDamping.is(z),
+                    ": expected a damping ratio >= 0 and < 1 (0.02 is 2 %)"
+                ]));
             }
         }
         let solve = |count: usize| {
@@ -64,12 +65,13 @@ impl<'a> ModalBridge<'a> {
         };
         let (all, nm) = match selection {
             ModeSelection::Count(0) => {
-                return Err(VbiError::Usage("--modes must be at least 1".into()))
+                return Err(VbiError::usage(msg![Param::Modes, " must be at least 1"]))
             }
             ModeSelection::Count(c) if c > n => {
-                return Err(VbiError::Usage(format!(
-                    "--modes {c}: the mesh has {n} free DOFs, so at most {n} modes"
-                )))
+                return Err(VbiError::usage(msg![
+                    Param::Modes.is(c),
+                    format!(": the mesh has {n} free DOFs, so at most {n} modes")
+                ]))
             }
             ModeSelection::Count(c) => (solve(c.max(3))?, c),
             ModeSelection::UpToHz(f) => up_to(sys, f, solve)?,
@@ -155,9 +157,10 @@ fn up_to(
     solve: impl Fn(usize) -> Result<modes::Modes>,
 ) -> Result<(modes::Modes, usize)> {
     if !(f.is_finite() && f > 0.0) {
-        return Err(VbiError::Usage(format!(
-            "--cutoff {f}: expected a frequency > 0 in Hz"
-        )));
+        return Err(VbiError::usage(msg![
+            Param::CutoffHz.is(f),
+            ": expected a frequency > 0 in Hz"
+        ]));
     }
     let n = sys.size();
     let mut count = 8.min(n);
@@ -167,10 +170,13 @@ fn up_to(
             .take_while(|&k| m.frequency_hz(k) <= f * (1.0 + 1e-9))
             .count();
         if below == 0 {
-            return Err(VbiError::Usage(format!(
-                "--cutoff {f} Hz is below the bridge's first natural frequency f1 = {:.6} Hz: no mode to superpose; give a cut-off >= f1",
-                m.frequency_hz(0)
-            )));
+            return Err(VbiError::usage(msg![
+                Param::CutoffHz.is(f),
+                format!(
+                    " Hz is below the bridge's first natural frequency f1 = {:.6} Hz: no mode to superpose; give a cut-off >= f1",
+                    m.frequency_hz(0)
+                )
+            ]));
         }
         if below < m.omega2.len() || m.omega2.len() >= n {
             return Ok((m, below));

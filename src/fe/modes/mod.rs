@@ -19,7 +19,7 @@ mod dense;
 pub mod sturm;
 mod subspace;
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::model::mesh::Mesh;
 use dense::dense;
@@ -48,10 +48,10 @@ impl Default for ModeParams {
 impl ModeParams {
     pub fn validate(&self) -> Result<()> {
         if self.count == 0 {
-            return Err(VbiError::Usage("--count must be at least 1".into()));
+            return Err(VbiError::usage(msg![Param::Count, " must be at least 1"]));
         }
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(VbiError::Usage(format!(
+            return Err(VbiError::usage(format!(
                 "mode tolerance {} must lie in (0, 1)",
                 self.tolerance
             )));
@@ -97,7 +97,7 @@ pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Mod
     let n = sys.size();
     let p = params.count;
     if p > n {
-        return Err(VbiError::Usage(format!(
+        return Err(VbiError::usage(format!(
             "{p} modes requested, but the mesh has {n} free DOFs: at most {n} modes"
         )));
     }
@@ -105,7 +105,7 @@ pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Mod
         return subspace(sys, mesh, params, None);
     }
     if n > DENSE_MAX_DOFS {
-        return Err(VbiError::Usage(format!(
+        return Err(VbiError::usage(format!(
             "{p} of {n} modes: more than about a quarter of the modes needs a dense eigen-solve, which vbi does up to {DENSE_MAX_DOFS} free DOFs; ask for at most {} modes, or use a coarser mesh",
             subspace_max(n)
         )));

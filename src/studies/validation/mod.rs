@@ -13,6 +13,7 @@
 //! A solution or reference ending in `@euler-bernoulli` is the same case with every section an
 //! Euler–Bernoulli beam (a Timoshenko case against its shear-rigid twin).
 
+use crate::error::Message;
 mod report;
 mod run;
 mod solve;
@@ -40,8 +41,9 @@ pub struct Row {
     pub error: f64,
     pub tolerance: f64,
     pub source: String,
-    /// the case could not be run: why (the row's numbers are NaN)
-    pub failure: Option<String>,
+    /// the case could not be run: why (the row's numbers are NaN), its parameters for the
+    /// front end to spell
+    pub failure: Option<Message>,
 }
 
 impl Row {
@@ -50,7 +52,7 @@ impl Row {
     }
 
     /// The row of a case that could not be read or run.
-    pub fn failed(case: &str, message: String) -> Row {
+    pub fn failed(case: &str, message: Message) -> Row {
         Row {
             case: case.to_string(),
             quantity: "-".into(),

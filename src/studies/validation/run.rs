@@ -3,7 +3,7 @@
 use super::solve::{check_budget, solve, Solved};
 use super::suite::{parse, SuiteCase, ValidationSpec};
 use super::Row;
-use crate::error::{Result, VbiError};
+use crate::error::{Message, Result, VbiError};
 use crate::input::case::Case;
 use crate::model::scenario::Scenario;
 use crate::studies::compare::{peak_abs, rel_l2};
@@ -16,9 +16,10 @@ pub fn run_suite(cases: &[SuiteCase], allow_large: bool) -> Vec<Vec<Row>> {
         .par_iter()
         .map(|c| {
             let name = c.source.name();
-            let rows = c.text.clone().and_then(|text| {
-                let (spec, case) = parse(&text, c.source.clone()).map_err(|e| e.to_string())?;
-                run_case(&spec, &case, allow_large).map_err(|e| format!("{}: {e}", spec.name))
+            let rows = c.text.clone().map_err(Message::from).and_then(|text| {
+                let (spec, case) = parse(&text, c.source.clone()).map_err(|e| e.message())?;
+                run_case(&spec, &case, allow_large)
+                    .map_err(|e| Message::from(format!("{}: ", spec.name)).then(e.message()))
             });
             rows.unwrap_or_else(|e| vec![Row::failed(&name, e)])
         })
@@ -40,7 +41,7 @@ pub fn run_case(spec: &ValidationSpec, case: &Case, allow_large: bool) -> Result
             return Ok(i);
         }
         let sc = sc.as_ref().ok_or_else(|| {
-            VbiError::Usage(format!(
+            VbiError::usage(format!(
                 "{}: a time-history check needs a [vehicle]",
                 spec.name
             ))
@@ -64,7 +65,7 @@ pub fn run_case(spec: &ValidationSpec, case: &Case, allow_large: bool) -> Result
         };
         if let Some(k) = c.quantity.strip_prefix("frequency:") {
             let k: usize = k.parse().map_err(|_| {
-                VbiError::Usage(format!("quantity `{}`: expected frequency:K", c.quantity))
+                VbiError::usage(format!("quantity `{}`: expected frequency:K", c.quantity))
             })?;
             let (f, cf) =
                 super::theory::frequency_pair(case, &spec.name, k, &c.solution, &c.reference)?;
@@ -124,7 +125,7 @@ pub fn run_case(spec: &ValidationSpec, case: &Case, allow_large: bool) -> Result
                 rows.push(row(peak_abs(&va), peak_abs(&vb), error));
             }
             other => {
-                return Err(VbiError::Usage(format!(
+                return Err(VbiError::usage(format!(
                     "{}: unknown quantity `{other}`",
                     spec.name
                 )))

@@ -65,7 +65,7 @@ impl Solved {
 /// equilibrium with ½ k A² = ½ k (m g/k)² + ½ m v², v² = 2 g (s − m g/k), so the peak tyre
 /// force is m g + k A = m g + k √(2 m g s/k − (m g/k)²).
 fn free_fall(sc: &Scenario) -> Result<Solved> {
-    let usage = |m: &str| Err(VbiError::Usage(format!("free-fall reference: {m}")));
+    let usage = |m: &str| Err(VbiError::usage(format!("free-fall reference: {m}")));
     let Vehicle::SprungMass(v) = sc.vehicle() else {
         return usage("only for model = \"sprung-mass\"");
     };
@@ -92,7 +92,7 @@ fn modes_of(spec: &str, what: &str) -> Result<usize> {
         .and_then(|(_, n)| n.parse().ok())
         .filter(|&n| n > 0)
         .ok_or_else(|| {
-            VbiError::Usage(format!(
+            VbiError::usage(format!(
                 "{what} `{spec}`: expected e.g. modal:40 or closed-form:60"
             ))
         })
@@ -258,7 +258,7 @@ pub(super) fn solve(sc: &Scenario, spec: &str) -> Result<Solved> {
         })?)),
         s if s.starts_with("closed-form:") => closed_form(sc, modes_of(s, "solution")?),
         "free-fall" => free_fall(sc),
-        other => Err(VbiError::Usage(format!(
+        other => Err(VbiError::usage(format!(
             "solution `{other}`: expected fe, static, modal:N, closed-form:N or free-fall"
         ))),
     }

@@ -1,7 +1,7 @@
 //! A validation suite: its files (a folder, or the suite built into vbi), each a case plus a
 //! `[validation]` table checked before anything runs.
 
-use crate::error::{Result, VbiError};
+use crate::error::{msg, Param, Result, VbiError};
 use crate::input::case::{Case, CaseSource};
 use crate::input::diagnostics::{key_line, parse_toml};
 use serde::Deserialize;
@@ -132,10 +132,14 @@ pub fn suite(dir: Option<&Path>) -> Result<Vec<SuiteCase>> {
         }
     };
     let files = suite_files(&dir).map_err(|e| match e {
-        VbiError::Io { path, source } => VbiError::Usage(format!(
-            "validation suite {}: {source} (give the folder of cases with --suite)",
-            path.display()
-        )),
+        VbiError::Io { path, source } => VbiError::usage(msg![
+            format!(
+                "validation suite {}: {source} (give the folder of cases with ",
+                path.display()
+            ),
+            Param::Suite,
+            ")"
+        ]),
         other => other,
     })?;
     Ok(files
@@ -156,7 +160,7 @@ pub fn suite_files(dir: &Path) -> Result<Vec<PathBuf>> {
         .collect();
     files.sort();
     if files.is_empty() {
-        return Err(VbiError::Usage(format!(
+        return Err(VbiError::usage(format!(
             "{}: no validation cases (*.toml)",
             dir.display()
         )));

@@ -40,7 +40,7 @@ fn fe_frequency(
     )?;
     let r = table
         .get(k - 1)
-        .ok_or_else(|| VbiError::Usage(format!("mode {k} does not exist on this mesh")))?;
+        .ok_or_else(|| VbiError::usage(format!("mode {k} does not exist on this mesh")))?;
     Ok((r.frequency_hz, r.closed_form_hz))
 }
 
@@ -62,7 +62,7 @@ pub(crate) fn frequency_pair(
         let (f, cf) = fe_frequency(&mesh, &model, k)?;
         match theory {
             "fe" => Ok(f),
-            _ => cf.ok_or_else(|| VbiError::Usage(format!("{name}: no closed form for mode {k}"))),
+            _ => cf.ok_or_else(|| VbiError::usage(format!("{name}: no closed form for mode {k}"))),
         }
     };
     Ok((value(solution)?, value(reference)?))

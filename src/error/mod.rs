@@ -3,6 +3,10 @@
 use std::fmt;
 use std::path::PathBuf;
 
+mod wording;
+pub(crate) use wording::msg;
+pub use wording::{Library, Message, Param, Piece, Value, Wording, LIBRARY};
+
 /// Everything that can go wrong in vbi. Each variant maps to a process exit code.
 #[derive(Debug)]
 pub enum VbiError {
@@ -13,8 +17,8 @@ pub enum VbiError {
         key: String,
         message: String,
     },
-    /// A command-line argument is out of range (usage error).
-    Usage(String),
+    /// An argument is out of range (usage error); the message names it by [`Param`].
+    Usage(Message),
     /// An input file could not be read (exit code 2: the path is the user's to fix).
     Io {
         path: PathBuf,
@@ -26,8 +30,8 @@ pub enum VbiError {
         source: std::io::Error,
     },
     /// A run refused before it starts because its estimated steps, memory, output or time is
-    /// beyond a limit (exit code 2; the message names the estimate and `--allow-large`).
-    TooLarge(String),
+    /// beyond a limit (exit code 2; the message names the estimate and [`Param::AllowLarge`]).
+    TooLarge(Message),
     /// A numerical failure: singular matrix, non-finite state, no convergence.
     Numerical(String),
     /// A validation comparison failed (exit code 1).
@@ -43,6 +47,16 @@ impl VbiError {
             key: key.to_string(),
             message: message.into(),
         }
+    }
+
+    /// A usage error: an argument out of range, or arguments that do not go together.
+    pub fn usage(message: impl Into<Message>) -> Self {
+        VbiError::Usage(message.into())
+    }
+
+    /// A run refused as too large.
+    pub fn too_large(message: impl Into<Message>) -> Self {
+        VbiError::TooLarge(message.into())
     }
 
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
@@ -75,9 +89,44 @@ impl VbiError {
     }
 }
 
+impl VbiError {
+    /// The message with the parameters spelled by `w`: the command line's flags, Python's
+    /// keywords. `Display` spells them with the library's names.
+    pub fn worded<'a>(&'a self, w: &'a dyn Wording) -> Worded<'a> {
+        Worded(self, w)
+    }
+
+    /// The parameters the message names.
+    pub fn params(&self) -> Vec<Param> {
+        match self {
+            VbiError::Usage(m) | VbiError::TooLarge(m) => m.params(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The whole message (as `Display` shows it), its parameters kept for a front end to spell.
+    pub fn message(&self) -> Message {
+        match self {
+            VbiError::Usage(m) => Message::from("usage: ").then(m.clone()),
+            VbiError::TooLarge(m) => Message::from("run too large: ").then(m.clone()),
+            other => Message::from(other.to_string()),
+        }
+    }
+}
+
+/// A [`VbiError`] with its parameters spelled by a front end's [`Wording`].
+pub struct Worded<'a>(&'a VbiError, &'a dyn Wording);
+
 impl fmt::Display for VbiError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
+        self.worded(&LIBRARY).fmt(f)
+    }
+}
+
+impl fmt::Display for Worded<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Worded(e, w) = self;
+        match e {
             VbiError::Input {
                 file,
                 line,
@@ -97,12 +146,11 @@ impl fmt::Display for VbiError {
                     write!(f, "`{key}`: {message}")
                 }
             }
-            VbiError::Usage(m) => write!(f, "usage: {m}"),
+            VbiError::Usage(_) | VbiError::TooLarge(_) => f.write_str(&e.message().worded(*w)),
             VbiError::Io { path, source } => write!(f, "cannot read {}: {source}", path.display()),
             VbiError::Write { path, source } => {
                 write!(f, "I/O error: cannot write {}: {source}", path.display())
             }
-            VbiError::TooLarge(m) => write!(f, "run too large: {m}"),
             VbiError::Numerical(m) => write!(f, "numerical failure: {m}"),
             VbiError::ValidationFailed(m) => write!(f, "validation failed: {m}"),
         }
