@@ -127,6 +127,31 @@ def test_errors_are_exceptions_with_the_clis_message():
         vbi.simulate(42)
 
 
+def test_errors_name_pythons_keywords_not_the_clis_flags(seed_run, tmp_path):
+    """The library names a parameter, Python spells it as its keyword (the CLI's flags are
+    checked in tests/cli.rs, the library's names in tests/parameter_names.rs)."""
+    seed = vbi.Case.seed()
+    for kwargs, expect in [
+        ({"modes": 0}, "usage: modes must be at least 1"),
+        # the seed: 101 nodes of 2 DOFs less the two pinned deflections, 200 free DOFs
+        ({"modes": 500}, "usage: modes=500: the mesh has 200 free DOFs, so at most 200 modes"),
+        # the seed span's f1 = 0.2108 Hz
+        ({"cutoff_hz": 0.1}, "usage: cutoff_hz=0.1 Hz is below the bridge's first natural"),
+        ({"modes": 4, "modal_damping": 1.5}, "usage: modal_damping=1.5: expected a damping"),
+    ]:
+        with pytest.raises(vbi.UsageError) as e:
+            vbi.simulate(seed, method="fe-modal", **kwargs)
+        assert str(e.value).startswith(expect), (kwargs, str(e.value))
+        assert "--" not in str(e.value) and "`" not in str(e.value), str(e.value)
+    with pytest.raises(vbi.UsageError, match='modal_damping=0.02 applies to method="fe-modal" only'):
+        vbi.simulate(seed, method="fe", modal_damping=0.02)
+    with pytest.raises(vbi.UsageError, match="^usage: count must be at least 1$"):
+        vbi.modes(seed, 0)
+    seed_run.write(tmp_path / "out")
+    with pytest.raises(vbi.UsageError, match="pass force=True to replace it, or choose another dir$"):
+        seed_run.write(tmp_path / "out")
+
+
 def test_a_panic_inside_the_engine_is_an_internal_error_not_a_crash():
     with pytest.raises(vbi.InternalError, match="a bug in vbi"):
         vbi._vbi._panic_for_tests()
