@@ -1,6 +1,8 @@
-//! The shape of the code (issue 13): layers import only from the layers below them, modules form
-//! no import cycle, files stay under 500 lines and functions under 120. Read from the sources as
-//! text, so a violation fails here with the file and line, not in a review.
+//! The shape of the code (issue 13): layers import only from the layers below them and modules
+//! form no import cycle; either fails here with the file and line, not in a review. Read from the
+//! sources as text. The lengths of files and functions are a printed list, longest first
+//! (`cargo test --test layers -- --nocapture`), not a cap (issue 25, item 8): a file is split by
+//! concept, never at a line count.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -245,15 +247,19 @@ fn modules_form_no_import_cycle() {
     }
 }
 
+/// How many of the longest files and functions the length report lists.
+const LONGEST: usize = 15;
+
+/// Files and functions by length, longest first: a printed list for a reader deciding what to
+/// split, not a cap: a file is split where it holds two concepts, never at a line count.
 #[test]
-fn files_and_functions_stay_short() {
-    let (_, files) = all();
-    let mut bad = Vec::new();
+fn longest_files_and_functions() {
+    let (src, files) = all();
+    let mut file_lengths = Vec::new();
+    let mut functions = Vec::new();
     for (p, text) in &files {
-        let n = text.lines().count();
-        if n > 500 {
-            bad.push(format!("{}: {n} lines (limit 500)", p.display()));
-        }
+        let rel = p.strip_prefix(&src).unwrap().display().to_string();
+        file_lengths.push((text.lines().count(), rel.clone()));
         let lines = body(text);
         for (i, l) in lines.iter().enumerate() {
             let t = l.trim_start();
@@ -265,19 +271,26 @@ fn files_and_functions_stay_short() {
             if !t.starts_with("fn ") || l.trim_end().ends_with(';') {
                 continue;
             }
+            let name: String = t[3..]
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
             let indent = l.len() - l.trim_start().len();
             let close = format!("{}}}", " ".repeat(indent));
             if let Some(j) = (i + 1..lines.len()).find(|&j| lines[j] == close) {
-                if j - i + 1 > 120 {
-                    bad.push(format!(
-                        "{}:{}: a function of {} lines (limit 120)",
-                        p.display(),
-                        i + 1,
-                        j - i + 1
-                    ));
-                }
+                functions.push((j - i + 1, format!("{rel}:{} {name}", i + 1)));
             }
         }
     }
-    assert!(bad.is_empty(), "{}", bad.join("\n"));
+    let report = |what: &str, mut v: Vec<(usize, String)>| {
+        v.sort_by(|a, b| b.0.cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
+        eprintln!("the {LONGEST} longest {what} (lines):");
+        for (n, name) in v.iter().take(LONGEST) {
+            eprintln!("{n:>6}  {name}");
+        }
+        v
+    };
+    let file_lengths = report("files under src/", file_lengths);
+    let functions = report("functions before the unit tests", functions);
+    assert!(file_lengths.len() == files.len() && !functions.is_empty());
 }

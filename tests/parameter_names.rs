@@ -26,14 +26,32 @@ fn the_runs_name_the_method_arguments() {
     names(&e, &[Param::Modes], "usage: `modes` must be at least 1");
     // the seed: 101 nodes of 2 DOFs less the two pinned deflections, 200 free DOFs
     let e = run(fe_modal(ModeSelection::Count(500), ModalDamping::Projected));
-    names(&e, &[Param::Modes], "`modes = 500`: the mesh has 200 free DOFs");
+    names(
+        &e,
+        &[Param::Modes],
+        "`modes = 500`: the mesh has 200 free DOFs",
+    );
     // the seed span's f1 = 0.2108 Hz
-    let e = run(fe_modal(ModeSelection::UpToHz(0.1), ModalDamping::Projected));
+    let e = run(fe_modal(
+        ModeSelection::UpToHz(0.1),
+        ModalDamping::Projected,
+    ));
     names(&e, &[Param::CutoffHz], "`cutoff_hz = 0.1` Hz is below");
-    let e = run(fe_modal(ModeSelection::UpToHz(-1.0), ModalDamping::Projected));
-    names(&e, &[Param::CutoffHz], "`cutoff_hz = -1`: expected a frequency");
+    let e = run(fe_modal(
+        ModeSelection::UpToHz(-1.0),
+        ModalDamping::Projected,
+    ));
+    names(
+        &e,
+        &[Param::CutoffHz],
+        "`cutoff_hz = -1`: expected a frequency",
+    );
     let e = run(fe_modal(ModeSelection::Count(4), ModalDamping::Ratio(1.5)));
-    names(&e, &[Param::ModalDamping], "`modal_damping = 1.5`: expected");
+    names(
+        &e,
+        &[Param::ModalDamping],
+        "`modal_damping = 1.5`: expected",
+    );
     let e = run(Method::Modal { modes: 0 });
     names(&e, &[Param::Modes], "`modes` must be at least 1");
     let mut warnings = Vec::new();
