@@ -34,7 +34,8 @@ pub use fe::modes::ModeParams;
 #[doc(hidden)]
 pub use fe::prepared::factorisations;
 pub use fe::prepared::PreparedBridge;
-pub use input::case::{Case, CaseSource, MAX_ELEMENTS, SEED_CASE};
+pub use input::bridge_spec::MAX_ELEMENTS;
+pub use input::case::{Case, CaseSource, SEED_CASE};
 pub use modal::dopri::DopriParams;
 pub use modal::integrator::{simulate_modal, simulate_modal_traffic, ModalBasis};
 pub use model::direction::Direction;

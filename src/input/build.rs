@@ -4,7 +4,8 @@
 
 use crate::error::Result;
 use crate::fe::element::Element;
-use crate::input::case::{Case, RayleighSpec};
+use crate::input::bridge_spec::RayleighSpec;
+use crate::input::case::Case;
 use crate::input::mesh_file;
 use crate::model::mesh::{Mesh, Section};
 use crate::model::run_params::{AccelerationCutoff, RunParams};

@@ -1,26 +1,20 @@
-//! The case file (TOML): serde structs with unknown keys denied, defaults, `validate()`, and the
-//! embedded seed case. The checks are in `case_check.rs`; the `[vehicle]` table is parsed by
-//! `vehicle_spec.rs`.
+//! The case file (TOML) as a whole: its tables (serde, unknown keys denied), where it came
+//! from, reading and checking it table by table, and the embedded seed case. Each table's keys
+//! and checks are in its own file: `[bridge]` in `bridge_spec.rs`, `[road]` in `road_spec.rs`,
+//! `[run]` in `run_spec.rs`, `[vehicle]` and `[[vehicles]]` in `vehicle_spec.rs`.
 
 use crate::error::{Result, VbiError};
+use crate::input::bridge_spec::BridgeSpec;
 pub use crate::input::diagnostics::{key_line, parse_toml};
 pub use crate::input::read::read_input;
-pub use crate::input::support_spec::SupportSpec;
+use crate::input::road_spec::RoadSpec;
+use crate::input::run_spec::RunSpec;
 use serde::de;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 /// The embedded default: the seed paper's §5 bridge.
 pub const SEED_CASE: &str = include_str!("seed_case.toml");
-
-/// The largest mesh a case may ask for (a 2 million element crossing needs a few GB).
-pub const MAX_ELEMENTS: usize = 2_000_000;
-
-/// Usable flexural rigidity E·I, N m²: outside it the stiffness entries EI/h³ under- or
-/// overflow beside the mass entries, and the solves fail later as numerical errors.
-pub const EI_RANGE: (f64, f64) = (1e-12, 1e20);
-/// Usable mass per length, kg/m.
-pub const MASS_RANGE: (f64, f64) = (1e-12, 1e12);
 
 /// Name used in messages for the embedded case.
 pub const SEED_CASE_NAME: &str = "<embedded seed case>";
@@ -87,117 +81,6 @@ impl CaseSource {
     }
 }
 
-/// `[bridge]`: either a uniform multi-span bridge from the keys below, or `mesh = "file"`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BridgeSpec {
-    /// span lengths, m, left to right
-    pub spans: Option<Vec<f64>>,
-    /// one per support (spans + 1)
-    pub supports: Option<Vec<SupportSpec>>,
-    /// Young's modulus, Pa
-    #[serde(rename = "E")]
-    pub e: Option<f64>,
-    /// second moment of area, m⁴
-    #[serde(rename = "I")]
-    pub i: Option<f64>,
-    /// ρ, kg/m
-    pub mass_per_length: Option<f64>,
-    /// c, N s/m², default 0
-    pub damping_per_length: Option<f64>,
-    pub elements_per_span: Option<i64>,
-    /// an explicit mesh file instead of the keys above
-    pub mesh: Option<String>,
-    /// optional Rayleigh damping added to c: coefficients, or a ratio fitted to two modes
-    pub rayleigh: Option<RayleighSpec>,
-    /// "euler-bernoulli" (default) or "timoshenko" (`beam_spec.rs`)
-    pub beam: Option<String>,
-    /// shear modulus, Pa (Timoshenko)
-    #[serde(rename = "G")]
-    pub g: Option<f64>,
-    /// section area, m² (Timoshenko: ρI = mass_per_length · I / area)
-    pub area: Option<f64>,
-    /// shear coefficient κ ∈ (0, 1.5] (Timoshenko)
-    pub shear_coefficient: Option<f64>,
-}
-
-impl BridgeSpec {
-    /// The beam-theory keys as written.
-    pub fn beam_keys(&self) -> crate::input::beam_spec::BeamKeys<'_> {
-        crate::input::beam_spec::BeamKeys {
-            beam: self.beam.as_deref(),
-            g: self.g,
-            area: self.area,
-            shear_coefficient: self.shear_coefficient,
-        }
-    }
-}
-
-/// `[road]`: `profile = "smooth" | "iso8608" | "file" | "table"`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct RoadSpec {
-    pub profile: String,
-    /// ISO 8608 class "A".."H"
-    pub class: Option<String>,
-    /// seed of the random phases
-    pub seed: Option<u64>,
-    /// CSV of x_m,r_m
-    pub path: Option<String>,
-    /// `profile = "table"`: the points (x from the deck's left end, m) and heights (m) inline
-    pub x_m: Option<Vec<f64>>,
-    pub r_m: Option<Vec<f64>>,
-    /// m of rigid ground ridden on the same profile before and after the deck (default 0)
-    pub approach_m: Option<f64>,
-}
-
-/// `[run]`: speed, time step, Newmark parameters, probes. All optional.
-#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct RunSpec {
-    pub speed_kmh: Option<f64>,
-    pub acceleration: Option<f64>,
-    pub dt: Option<f64>,
-    pub beta: Option<f64>,
-    pub gamma: Option<f64>,
-    pub after_exit: Option<f64>,
-    pub gravity: Option<f64>,
-    pub probes: Option<Vec<f64>>,
-    /// include v ∂y/∂x in the tyre's road velocity (default true)
-    pub convective: Option<bool>,
-    /// "left-to-right" (default) or "right-to-left"
-    pub direction: Option<crate::model::direction::Direction>,
-    /// "bonded" (default) or "unilateral": may a tyre leave the road
-    pub contact: Option<crate::model::run_params::ContactModel>,
-    /// deck-acceleration cut-off: a number (Hz), "en1991-2" (default) or "none"
-    pub acceleration_cutoff_hz: Option<toml::Value>,
-}
-
-/// `[bridge.rayleigh]`: `alpha` (1/s) and/or `beta` (s), or `ratio` with `modes = [i, j]`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct RayleighSpec {
-    pub alpha: Option<f64>,
-    pub beta: Option<f64>,
-    pub ratio: Option<f64>,
-    #[serde(default, deserialize_with = "two_modes")]
-    pub modes: Option<[usize; 2]>,
-}
-
-/// `modes = [i, j]`: exactly two mode numbers (a fixed-size array would drop a third).
-fn two_modes<'de, D: de::Deserializer<'de>>(
-    d: D,
-) -> std::result::Result<Option<[usize; 2]>, D::Error> {
-    let v: Vec<usize> = Deserialize::deserialize(d)?;
-    match v[..] {
-        [i, j] => Ok(Some([i, j])),
-        _ => Err(de::Error::custom(format!(
-            "= {v:?}: {} entries, expected two mode numbers [i, j] (the modes the ratio is fitted to)",
-            v.len()
-        ))),
-    }
-}
-
 impl Case {
     /// The embedded seed case.
     pub fn seed() -> Case {
@@ -253,7 +136,8 @@ impl Case {
         let mut case: Case = parse_toml(text, &name)?;
         case.source = source;
         case.text = text.to_string();
-        case.validate(text)?;
+        let err = |key: &str, m: String| case.error(key, m);
+        case.bridge.check(&err)?;
         if let Some(t) = &case.vehicle {
             case.vehicle_model = Some(crate::input::vehicle_spec::from_table(t, &name, text)?);
         }
@@ -273,7 +157,13 @@ impl Case {
             }
             case.vehicle_model = Some(case.placed_models[0].vehicle.clone());
         }
-        case.validate_run(text)?;
+        let err = |key: &str, m: String| case.error(key, m);
+        if let Some(r) = &case.road {
+            r.check(&err)?;
+        }
+        if let Some(r) = &case.run {
+            r.check(&err)?;
+        }
         Ok(case)
     }
 

@@ -2,8 +2,7 @@
 //! supports at nodes. The format is documented in `meshes/README.md`.
 
 use crate::error::{Result, VbiError};
-use crate::input::case::MAX_ELEMENTS;
-use crate::input::case_check::{ei_out_of_range, mass_out_of_range};
+use crate::input::bridge_spec::{ei_out_of_range, mass_out_of_range, MAX_ELEMENTS};
 use crate::input::diagnostics::{key_line, parse_toml};
 use crate::input::read::read_input;
 use crate::input::support_spec::SupportSpec;

@@ -3,14 +3,16 @@
 
 pub mod absolute_paths;
 pub mod beam_spec;
+pub mod bridge_spec;
 pub mod build;
 pub mod case;
-pub mod case_check;
 pub mod diagnostics;
 pub mod history_file;
 pub mod mesh_file;
 pub mod read;
+pub mod road_spec;
 pub mod road_table;
+pub mod run_spec;
 pub mod support_spec;
 pub mod traffic_build;
 pub mod train_table;

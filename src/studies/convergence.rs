@@ -188,12 +188,12 @@ pub fn check_dts(dts: &[f64]) -> Result<()> {
 pub fn check_element_cap(case: &Case, elements: &[usize]) -> Result<()> {
     let spans = spans(case);
     let finest = elements.iter().copied().max().unwrap_or(0);
-    if finest.saturating_mul(spans) > crate::input::case::MAX_ELEMENTS {
+    if finest.saturating_mul(spans) > crate::input::bridge_spec::MAX_ELEMENTS {
         return Err(VbiError::usage(msg![
             Param::Elements.is(finest),
             format!(
                 " on {spans} span(s): more than {} elements in all",
-                crate::input::case::MAX_ELEMENTS
+                crate::input::bridge_spec::MAX_ELEMENTS
             )
         ]));
     }
