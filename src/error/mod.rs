@@ -1,4 +1,6 @@
 //! Typed errors with the context a user needs to fix the input: file, key, value, expected unit.
+//! An error about an argument names it by its [`Param`] (`wording.rs`), and each front end
+//! spells it for its users ([`VbiError::worded`]).
 
 use std::fmt;
 use std::path::PathBuf;
@@ -87,9 +89,7 @@ impl VbiError {
             VbiError::Write { .. } => EXIT_WRITE,
         }
     }
-}
 
-impl VbiError {
     /// The message with the parameters spelled by `w`: the command line's flags, Python's
     /// keywords. `Display` spells them with the library's names.
     pub fn worded<'a>(&'a self, w: &'a dyn Wording) -> Worded<'a> {

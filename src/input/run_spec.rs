@@ -37,7 +37,7 @@ impl RunSpec {
         let pos = |key: &str, v: Option<f64>, unit: &str| -> Result<()> {
             match v {
                 Some(x) if !(x.is_finite() && x > 0.0) => Err(err(
-                    &format!("self.{key}"),
+                    &format!("run.{key}"),
                     format!("= {}: expected a finite number > 0 in {unit}", num(x)),
                 )),
                 _ => Ok(()),
@@ -54,7 +54,7 @@ impl RunSpec {
             if let Some(x) = v {
                 if !(x.is_finite() && x >= 0.0) {
                     return Err(err(
-                        &format!("self.{key}"),
+                        &format!("run.{key}"),
                         format!("= {}: expected a finite number >= 0 in {unit}", num(x)),
                     ));
                 }
@@ -63,7 +63,7 @@ impl RunSpec {
         if let Some(a) = self.acceleration {
             if !a.is_finite() {
                 return Err(err(
-                    "self.acceleration",
+                    "run.acceleration",
                     format!("= {}: expected a finite number in m/s^2", num(a)),
                 ));
             }
@@ -71,7 +71,7 @@ impl RunSpec {
         if let Some(p) = &self.probes {
             if let Some(x) = p.iter().find(|x| !x.is_finite()) {
                 return Err(err(
-                    "self.probes",
+                    "run.probes",
                     format!("contains {}: expected positions in m", num(*x)),
                 ));
             }
