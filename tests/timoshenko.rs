@@ -111,11 +111,12 @@ fn the_modal_method_takes_only_a_simply_supported_timoshenko_span() {
     let exact = closed_form::frequencies_hz(&deep(8, PINNED), 1).unwrap()[0];
     let f1 = b.omega2(1).sqrt() / (2.0 * std::f64::consts::PI);
     assert!((f1 / exact - 1.0).abs() < 1e-14);
-    let e = ModalBasis::for_mesh(&deep(16, [Support::Fixed, Support::Pinned]), 10)
-        .unwrap_err()
-        .to_string();
+    let e = ModalBasis::for_mesh(&deep(16, [Support::Fixed, Support::Pinned]), 10).unwrap_err();
+    // the library names the alternative by its parameter; the CLI says `--method fe`
+    assert_eq!(e.params(), [vbi::Param::Method], "{e}");
+    let e = e.to_string();
     assert!(
-        e.contains("Timoshenko") && e.contains("pinned") && e.contains("--method fe"),
+        e.contains("Timoshenko") && e.contains("pinned") && e.contains("use `method = \"fe\"`"),
         "{e}"
     );
 }
