@@ -81,7 +81,7 @@ pub mod output {
     pub use crate::report::tables::{run_files, sweep_files};
     pub use crate::report::train_files;
 }
-pub use results::{response, weighting};
+pub use results::{response, schema, weighting};
 // deck acceleration up to a cut-off (issue 14): the filter, the cut-off rule, the tags
 pub use fe::cutoff;
 pub use model::run_params::AccelerationCutoff;

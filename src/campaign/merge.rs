@@ -396,8 +396,14 @@ impl Merged {
             .collect();
         let mut drawn = 0;
         for (out, what) in [
-            ("daf_deflection", "deflection"),
-            ("daf_moment", "bending moment"),
+            (
+                crate::results::schema::Q::DafDeflection.name(),
+                "deflection",
+            ),
+            (
+                crate::results::schema::Q::DafMoment.name(),
+                "bending moment",
+            ),
         ] {
             let curves: Vec<(String, Vec<f64>)> = PERCENTILES
                 .iter()

@@ -12,7 +12,10 @@ use crate::error::{Result, VbiError};
 const LISTED: usize = 10_000;
 
 /// The output columns that always hold a number (the others may be empty).
-const REQUIRED: [&str; 2] = ["y_maxmax_m", "m_maxmax_n_m"];
+const REQUIRED: [&str; 2] = [
+    crate::results::schema::Q::YMaxmax.name(),
+    crate::results::schema::Q::MMaxmax.name(),
+];
 
 /// The manifest fields that every shard of one study has the same.
 pub const IDENTITY: [&str; 11] = [

@@ -3,10 +3,11 @@
 
 use crate::campaign::spec::Study;
 use crate::error::{Result, VbiError};
+use crate::results::schema::{self, RunValues, Q};
 use rayon::prelude::*;
 
 /// The results column that holds a time, not a response (printed with six decimals).
-pub const LIFT_OFF: &str = "tyre_lift_off_t_s";
+pub const LIFT_OFF: &str = Q::TyreLiftOffT.name();
 
 /// Shard K of N: the tasks whose index ≡ K (mod N), 0 ≤ K < N.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -157,21 +158,22 @@ impl Study {
             .collect()
     }
 
+    /// The schema quantities of every task (`results::schema`), before the comfort columns.
+    const OUTPUTS: [Q; 6] = [
+        Q::YMaxmax,
+        Q::MMaxmax,
+        Q::DafDeflection,
+        Q::DafMoment,
+        // the deck envelope's peak and the largest of the probes' peaks, both after the
+        // run's cut-off, as in `vbi simulate`'s summary.json
+        Q::MaxAbsAcceleration,
+        Q::MaxAbsProbeAcceleration,
+    ];
+
     /// The output columns of every task, with their units.
     pub fn output_columns(&self) -> Vec<String> {
-        let mut v: Vec<String> = [
-            "y_maxmax_m",
-            "m_maxmax_n_m",
-            "daf_deflection",
-            "daf_moment",
-            // the names and numbers of `vbi simulate`'s summary.json: the deck envelope's
-            // peak and the largest of the probes' peaks, both after the run's cut-off
-            "max_abs_acceleration_m_s2",
-            "max_abs_probe_acceleration_m_s2",
-        ]
-        .map(String::from)
-        .into();
-        v.extend(self.comfort_names().iter().map(|n| format!("a_w_{n}_m_s2")));
+        let mut v: Vec<String> = Self::OUTPUTS.map(|q| q.name().to_string()).into();
+        v.extend(self.comfort_names().iter().map(|n| schema::a_w_name(n)));
         v.push(LIFT_OFF.into());
         v
     }
@@ -192,18 +194,19 @@ impl Study {
         v
     }
 
-    /// The CSV cells of a row: task and values in Rust's shortest round-trip form, responses
-    /// with ten significant digits, the lift-off time with six decimals.
+    /// The CSV cells of a row: task and values in Rust's shortest round-trip form, outputs as
+    /// the schema prints them (responses with ten significant digits, the lift-off time with
+    /// six decimals).
     pub fn cells(&self, row: &TaskRow) -> Vec<String> {
         let mut c = vec![row.index.to_string()];
         c.extend(row.params.iter().map(|v| format!("{v}")));
         let names = self.output_columns();
         for (name, v) in names.iter().zip(&row.outputs) {
-            c.push(match v {
-                None => String::new(),
-                Some(x) if name == LIFT_OFF => format!("{x:.6}"),
-                Some(x) => format!("{x:.9e}"),
-            });
+            let format = Q::ALL
+                .iter()
+                .find(|q| q.name() == name)
+                .map_or(schema::A_W.format, |q| q.spec().format);
+            c.push(crate::report::tables::cell(format, *v));
         }
         c
     }
@@ -230,26 +233,15 @@ impl Study {
             &sc.params,
         )
         .map_err(fail)?;
-        let mx = crate::results::response::maxima(&res);
-        let probe_peak = res
-            .probe_max_abs_acceleration
-            .iter()
-            .fold(0.0f64, |a, &v| a.max(v));
+        let values = RunValues::of(&res, Some((ys, ms)));
         let rated = crate::results::ride::ride_comfort(&res).unwrap_or_default();
-        let mut outputs = vec![
-            Some(mx.deflection.value),
-            Some(mx.moment.value),
-            (ys > 0.0).then(|| mx.deflection.value / ys),
-            (ms > 0.0).then(|| mx.moment.value / ms),
-            Some(res.max_acceleration().0),
-            (!res.probe_max_abs_acceleration.is_empty()).then_some(probe_peak),
-        ];
+        let mut outputs: Vec<Option<f64>> = Self::OUTPUTS.iter().map(|&q| values.get(q)).collect();
         outputs.extend(
             self.comfort_names()
                 .iter()
                 .map(|n| crate::results::ride::a_w(&rated, n)),
         );
-        outputs.push(res.contact_loss.map(|c| c.t));
+        outputs.push(values.get(Q::TyreLiftOffT));
         Ok(TaskRow {
             index,
             params,

@@ -177,7 +177,8 @@ fn merge(dirs: &[PathBuf], out: &std::path::Path, no_plots: bool, force: bool) -
         merged.rows.len(),
         merged.manifest["study_hash"].as_str().unwrap_or("")
     );
-    for out in ["daf_deflection", "daf_moment"] {
+    use vbi::schema::Q;
+    for out in [Q::DafDeflection.name(), Q::DafMoment.name()] {
         let p = |k: &str| all[out][k]["value"].as_f64().unwrap_or(f64::NAN);
         say!(
             "{out}: mean {:.4}, p50 {:.4}, p95 {:.4} [{:.4}, {:.4}], p99 {:.4}",

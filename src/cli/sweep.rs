@@ -274,7 +274,8 @@ fn warn_range_ends(d: &Critical, m: &Critical) {
 
 /// The speeds at which a tyre would leave the road, as ranges of neighbouring grid speeds.
 fn warn_lift_off(res: &vbi::SweepResult) {
-    if res.points.iter().any(|p| p.airborne_s.is_some()) {
+    let airborne = vbi::schema::Q::AirborneS;
+    if res.points.iter().any(|p| p.values.get(airborne).is_some()) {
         // unilateral contact: the tyres did leave the road (airborne_s in sweep.csv)
         return;
     }

@@ -36,7 +36,7 @@ pub fn mesh_csv(rows: &[MeshRow], quantities: &[MeshQuantity]) -> Vec<u8> {
 pub fn dt_csv(rows: &[DtRow], q: &DtQuantities) -> Vec<u8> {
     let header = [
         "dt_s",
-        "y_maxmax_m",
+        crate::results::schema::Q::YMaxmax.name(),
         "y_maxmax_observed_order",
         "history_relative_error",
         "history_observed_order",

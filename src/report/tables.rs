@@ -8,27 +8,26 @@ use crate::studies::sweep::SweepResult;
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
-/// How a column is printed in the CSV files.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    /// Rust's shortest round-trip form (`{}`), for positions and speeds
-    Plain,
-    /// six decimals (`{:.6}`), for times and positions along the run
-    Fixed6,
-    /// ten significant digits in scientific form (`{:.9e}`), for responses
-    Sci9,
+pub use crate::results::schema::Format;
+use crate::results::schema::{RunValues, Q};
+
+/// The cell of `v` in `format` appended to `out` (`report::number_format`: `format!`'s digits).
+pub fn write_cell(format: Format, v: f64, out: &mut Vec<u8>) {
+    use crate::report::number_format as nf;
+    match format {
+        Format::Plain => nf::plain(out, v),
+        Format::Fixed6 => nf::fixed6(out, v),
+        Format::Sci9 => nf::sci9(out, v),
+    }
 }
 
-impl Format {
-    /// The cell of `v` appended to `out` (`report::number_format`: `format!`'s digits).
-    fn write(self, v: f64, out: &mut Vec<u8>) {
-        use crate::report::number_format as nf;
-        match self {
-            Format::Plain => nf::plain(out, v),
-            Format::Fixed6 => nf::fixed6(out, v),
-            Format::Sci9 => nf::sci9(out, v),
-        }
+/// The cell of `v` in `format` as a string (an empty cell for `None`).
+pub fn cell(format: Format, v: Option<f64>) -> String {
+    let mut out = Vec::new();
+    if let Some(v) = v {
+        write_cell(format, v, &mut out);
     }
+    String::from_utf8(out).expect("number cells are ASCII")
 }
 
 /// The values of one column.
@@ -85,8 +84,8 @@ impl<'a> Column<'a> {
 
     fn write_cell(&self, i: usize, out: &mut Vec<u8>) {
         match &self.values {
-            Values::Float(v, f) => f.write(v[i], out),
-            Values::Optional(v, f) => v[i].map_or((), |x| f.write(x, out)),
+            Values::Float(v, f) => write_cell(*f, v[i], out),
+            Values::Optional(v, f) => v[i].map_or((), |x| write_cell(*f, x, out)),
             Values::Bool(v) => out.extend_from_slice(if v[i] { b"true" } else { b"false" }),
         }
     }
@@ -220,8 +219,6 @@ pub fn run_summary(
     res: &RunResult,
     statics: Option<(f64, f64)>,
 ) -> serde_json::Value {
-    let mx = crate::results::response::maxima(res);
-    let sg = crate::results::response::signed(res);
     let probes: Vec<serde_json::Value> = crate::results::response::probe_summary(res)
         .iter()
         .zip(&res.probes)
@@ -248,35 +245,24 @@ pub fn run_summary(
         "dt_s": res.dt,
         "steps": res.times.len().saturating_sub(1),
         "t_exit_s": res.t_exit,
-        "y_maxmax_m": mx.deflection.value,
-        "x_maxmax_m": mx.deflection.x,
-        "t_maxmax_s": mx.deflection.t,
-        "x_max_cg_m": mx.deflection.x_cg,
-        "m_maxmax_n_m": mx.moment.value,
-        "x_m_maxmax_m": mx.moment.x,
-        "t_m_maxmax_s": mx.moment.t,
-        "x_m_max_cg_m": mx.moment.x_cg,
-        "m_sagging_max_n_m": mx.sagging.value,
-        "x_m_sagging_max_m": mx.sagging.x,
-        "t_m_sagging_max_s": mx.sagging.t,
-        "m_hogging_max_n_m": mx.hogging.value,
-        "x_m_hogging_max_m": mx.hogging.x,
-        "t_m_hogging_max_s": mx.hogging.t,
-        "y_down_max_m": sg.down.value,
-        "x_y_down_max_m": sg.down.x,
-        "t_y_down_max_s": sg.down.t,
-        "y_up_max_m": sg.up.value,
-        "x_y_up_max_m": sg.up.x,
-        "t_y_up_max_s": sg.up.t,
-        "shear_max_n": sg.shear_max.value,
-        "x_shear_max_m": sg.shear_max.x,
-        "t_shear_max_s": sg.shear_max.t,
-        "shear_min_n": sg.shear_min.value,
-        "x_shear_min_m": sg.shear_min.x,
-        "t_shear_min_s": sg.shear_min.t,
         "contact_loss": loss,
         "probes": probes,
     });
+    // every scalar quantity of the schema (results/schema.rs); the static maxima and DAFs
+    // only when the quasi-static crossing was solved, airborne_s only with unilateral contact
+    let values = RunValues::of(res, statics);
+    for &q in Q::ALL {
+        let skip = match q {
+            Q::StaticYMaxmax | Q::StaticMMaxmax | Q::DafDeflection | Q::DafMoment => {
+                statics.is_none()
+            }
+            Q::AirborneS => res.airborne.is_none(),
+            _ => false,
+        };
+        if !skip {
+            summary[q.name()] = serde_json::json!(values.get(q));
+        }
+    }
     if let Some(flights) = &res.airborne {
         // unilateral contact only: each tyre's flights and the peak force after each landing
         let f: Vec<serde_json::Value> = flights
@@ -291,13 +277,6 @@ pub fn run_summary(
             })
             .collect();
         summary["airborne"] = serde_json::json!(f);
-        summary["airborne_s"] = serde_json::json!(res.airborne_time());
-    }
-    if let Some((ys, ms)) = statics {
-        summary["static_y_maxmax_m"] = serde_json::json!(ys);
-        summary["static_m_maxmax_n_m"] = serde_json::json!(ms);
-        summary["daf_deflection"] = serde_json::json!(mx.deflection.value / ys);
-        summary["daf_moment"] = serde_json::json!(mx.moment.value / ms);
     }
     // ISO 2631-1 ride comfort at the seats and the body (ride.rs)
     summary["comfort"] = match crate::results::ride::ride_comfort(res) {
@@ -322,51 +301,49 @@ pub fn run_summary(
 
 /// The columns of `sweep.csv`: one row per grid speed and per refinement run, ascending in speed.
 pub fn sweep_table(res: &SweepResult) -> Vec<Column<'static>> {
-    use Format::*;
     let all = res.all_points();
-    let col = |name: &str, f: &dyn Fn(&crate::studies::sweep::SweepPoint) -> f64, format| {
-        Column::owned(name, all.iter().map(f).collect(), format)
+    // a schema quantity as a column: its name, format and every point's value
+    let q = |q: Q| Column {
+        name: q.name().into(),
+        values: Values::Optional(
+            all.iter().map(|p| p.values.get(q)).collect(),
+            q.spec().format,
+        ),
     };
     let mut cols = vec![
-        col("speed_kmh", &|p| p.speed_kmh, Plain),
-        col("y_maxmax_m", &|p| p.maxima.deflection.value, Sci9),
-        col("x_maxmax_m", &|p| p.maxima.deflection.x, Plain),
-        col("t_maxmax_s", &|p| p.maxima.deflection.t, Fixed6),
-        col("x_max_cg_m", &|p| p.maxima.deflection.x_cg, Fixed6),
-        col("m_maxmax_n_m", &|p| p.maxima.moment.value, Sci9),
-        col("x_m_maxmax_m", &|p| p.maxima.moment.x, Plain),
-        col("t_m_maxmax_s", &|p| p.maxima.moment.t, Fixed6),
-        col("x_m_max_cg_m", &|p| p.maxima.moment.x_cg, Fixed6),
-        Column {
-            name: "tyre_lift_off_t_s".into(),
-            values: Values::Optional(
-                all.iter().map(|p| p.contact_loss.map(|c| c.t)).collect(),
-                Fixed6,
-            ),
-        },
-        col("m_sagging_max_n_m", &|p| p.maxima.sagging.value, Sci9),
-        col("m_hogging_max_n_m", &|p| p.maxima.hogging.value, Sci9),
+        Column::owned(
+            "speed_kmh",
+            all.iter().map(|p| p.speed_kmh).collect(),
+            Format::Plain,
+        ),
+        q(Q::YMaxmax),
+        q(Q::XMaxmax),
+        q(Q::TMaxmax),
+        q(Q::XMaxCg),
+        q(Q::MMaxmax),
+        q(Q::XMMaxmax),
+        q(Q::TMMaxmax),
+        q(Q::XMMaxCg),
+        q(Q::TyreLiftOffT),
+        q(Q::MSaggingMax),
+        q(Q::MHoggingMax),
         Column {
             name: "refined".into(),
             values: Values::Bool(all.iter().map(|p| p.refined).collect()),
         },
         Column {
-            name: "a_w_driver_m_s2".into(),
-            values: Values::Optional(all.iter().map(|p| p.a_w_driver).collect(), Sci9),
+            name: crate::results::schema::a_w_name("driver"),
+            values: Values::Optional(all.iter().map(|p| p.a_w_driver).collect(), Format::Sci9),
         },
         Column {
-            name: "a_w_passenger_m_s2".into(),
-            values: Values::Optional(all.iter().map(|p| p.a_w_passenger).collect(), Sci9),
+            name: crate::results::schema::a_w_name("passenger"),
+            values: Values::Optional(all.iter().map(|p| p.a_w_passenger).collect(), Format::Sci9),
         },
+        q(Q::MaxAbsAcceleration),
     ];
-    let (name, v) = crate::report::acceleration_tables::sweep_column(&all);
-    cols.push(Column::owned(name, v, Sci9));
     // unilateral contact only: the tyres' total time in the air per speed
-    if all.iter().any(|p| p.airborne_s.is_some()) {
-        cols.push(Column {
-            name: "airborne_s".into(),
-            values: Values::Optional(all.iter().map(|p| p.airborne_s).collect(), Fixed6),
-        });
+    if all.iter().any(|p| p.values.get(Q::AirborneS).is_some()) {
+        cols.push(q(Q::AirborneS));
     }
     cols
 }
@@ -390,23 +367,29 @@ pub fn sweep_summary(method: &str, res: &SweepResult) -> serde_json::Value {
         "speeds": res.points.len(),
         "runs": res.runs,
         "critical_speed_deflection_kmh": res.deflection.speed_kmh,
-        "y_maxmax_m": res.deflection.at.deflection.value,
-        "x_maxmax_m": res.deflection.at.deflection.x,
-        "t_maxmax_s": res.deflection.at.deflection.t,
-        "x_max_cg_m": res.deflection.at.deflection.x_cg,
         "critical_speed_moment_kmh": res.moment.speed_kmh,
-        "m_maxmax_n_m": res.moment.at.moment.value,
-        "x_m_maxmax_m": res.moment.at.moment.x,
-        "t_m_maxmax_s": res.moment.at.moment.t,
-        "x_m_max_cg_m": res.moment.at.moment.x_cg,
-        "m_sagging_max_n_m": sag,
         "speed_m_sagging_max_kmh": sag_v,
-        "m_hogging_max_n_m": hog,
         "speed_m_hogging_max_kmh": hog_v,
         "critical_speed_at_range_end": {"deflection": end(&res.deflection), "moment": end(&res.moment)},
         "at_deflection_critical": at(&res.deflection.at),
         "at_moment_critical": at(&res.moment.at),
     });
+    // the schema's quantities at the critical speeds, and the largest signed moments
+    let (d, m) = (res.deflection.at.deflection, res.moment.at.moment);
+    for (q, v) in [
+        (Q::YMaxmax, d.value),
+        (Q::XMaxmax, d.x),
+        (Q::TMaxmax, d.t),
+        (Q::XMaxCg, d.x_cg),
+        (Q::MMaxmax, m.value),
+        (Q::XMMaxmax, m.x),
+        (Q::TMMaxmax, m.t),
+        (Q::XMMaxCg, m.x_cg),
+        (Q::MSaggingMax, sag),
+        (Q::MHoggingMax, hog),
+    ] {
+        summary[q.name()] = serde_json::json!(v);
+    }
     crate::report::acceleration_tables::add_to_sweep_summary(&all, &mut summary);
     summary
 }

@@ -5,6 +5,8 @@
 use crate::report::output::csv_bytes;
 use crate::report::plot::Series;
 use crate::report::plot_limits::LimitPlot;
+use crate::report::tables::cell;
+use crate::results::schema::Q;
 use crate::studies::train_sweep::{Governing, TrainSweepResult};
 use std::path::{Path, PathBuf};
 
@@ -15,51 +17,53 @@ pub const LIMIT_DIRECT_FASTENING: f64 = 5.0;
 /// The stem of the acceleration figure (`<stem>.png`, `<stem>.svg`).
 pub const ACCELERATION_FIGURE: &str = "train_acceleration_vs_speed";
 
-fn sci(v: f64) -> String {
-    format!("{v:.9e}")
+/// A schema quantity's cell.
+fn q(q: Q, v: f64) -> String {
+    cell(q.spec().format, Some(v))
 }
 
-/// `sweep.csv`: one row per train and speed, trains in order, speeds ascending.
+/// `sweep.csv`: one row per train and speed, trains in order, speeds ascending; the columns
+/// are the schema's quantities (`results::schema`), named and printed as in a run's files.
 pub fn sweep_csv(res: &TrainSweepResult) -> Vec<u8> {
-    let header: Vec<String> = [
-        "train",
-        "speed_kmh",
-        "y_maxmax_m",
-        "x_maxmax_m",
-        "t_maxmax_s",
-        "m_maxmax_n_m",
-        "x_m_maxmax_m",
-        "t_m_maxmax_s",
-        "m_sagging_max_n_m",
-        "m_hogging_max_n_m",
-        "max_abs_acceleration_m_s2",
-        "x_acceleration_m",
-        "t_acceleration_s",
-        "daf_deflection",
-        "daf_moment",
-    ]
-    .map(String::from)
-    .to_vec();
-    let rows = res.curves.iter().flat_map(|c| {
+    use Q::*;
+    let cols = [
+        YMaxmax,
+        XMaxmax,
+        TMaxmax,
+        MMaxmax,
+        XMMaxmax,
+        TMMaxmax,
+        MSaggingMax,
+        MHoggingMax,
+        MaxAbsAcceleration,
+        XMaxAbsAcceleration,
+        TMaxAbsAcceleration,
+        DafDeflection,
+        DafMoment,
+    ];
+    let mut header: Vec<String> = vec!["train".into(), "speed_kmh".into()];
+    header.extend(cols.iter().map(|c| c.name().to_string()));
+    let rows = res.curves.iter().flat_map(move |c| {
         c.points.iter().map(move |p| {
             let (d, m, a) = (p.maxima.deflection, p.maxima.moment, p.acceleration);
-            vec![
-                c.name().to_string(),
-                format!("{}", p.speed_kmh),
-                sci(d.value),
-                format!("{}", d.x),
-                format!("{:.6}", d.t),
-                sci(m.value),
-                format!("{}", m.x),
-                format!("{:.6}", m.t),
-                sci(p.maxima.sagging.value),
-                sci(p.maxima.hogging.value),
-                sci(a.value),
-                format!("{}", a.x),
-                format!("{:.6}", a.t),
-                format!("{:.9}", p.daf.0),
-                format!("{:.9}", p.daf.1),
-            ]
+            let values = [
+                d.value,
+                d.x,
+                d.t,
+                m.value,
+                m.x,
+                m.t,
+                p.maxima.sagging.value,
+                p.maxima.hogging.value,
+                a.value,
+                a.x,
+                a.t,
+                p.daf.0,
+                p.daf.1,
+            ];
+            let mut row = vec![c.name().to_string(), format!("{}", p.speed_kmh)];
+            row.extend(cols.iter().zip(values).map(|(&k, v)| q(k, v)));
+            row
         })
     });
     csv_bytes(&header, rows)
@@ -70,11 +74,11 @@ pub fn sweep_csv(res: &TrainSweepResult) -> Vec<u8> {
 pub fn envelope_csv(res: &TrainSweepResult) -> Vec<u8> {
     let header: Vec<String> = [
         "speed_kmh",
-        "max_abs_acceleration_m_s2",
+        Q::MaxAbsAcceleration.name(),
         "train_acceleration",
-        "y_maxmax_m",
+        Q::YMaxmax.name(),
         "train_deflection",
-        "m_maxmax_n_m",
+        Q::MMaxmax.name(),
         "train_moment",
     ]
     .map(String::from)
@@ -83,11 +87,11 @@ pub fn envelope_csv(res: &TrainSweepResult) -> Vec<u8> {
     let rows = res.envelope.iter().map(|e| {
         vec![
             format!("{}", e.speed_kmh),
-            sci(e.acceleration.value),
+            q(Q::MaxAbsAcceleration, e.acceleration.value),
             name(&e.acceleration),
-            sci(e.deflection.value),
+            q(Q::YMaxmax, e.deflection.value),
             name(&e.deflection),
-            sci(e.moment.value),
+            q(Q::MMaxmax, e.moment.value),
             name(&e.moment),
         ]
     });
@@ -142,7 +146,7 @@ pub fn summary(method: &str, res: &TrainSweepResult) -> serde_json::Value {
     };
     let a = &res.acceleration;
     let speeds = res.envelope.len();
-    serde_json::json!({
+    let mut summary = serde_json::json!({
         "method": method,
         "trains": res.curves.iter().map(|c| c.name()).collect::<Vec<_>>(),
         "speeds": speeds,
@@ -152,18 +156,14 @@ pub fn summary(method: &str, res: &TrainSweepResult) -> serde_json::Value {
         "f1_hz": res.f1_hz,
         "governing_train_acceleration": res.curves[a.train].name(),
         "governing_speed_acceleration_kmh": a.speed_kmh,
-        "max_abs_acceleration_m_s2": a.value,
         "governing_train_deflection": res.curves[res.deflection.train].name(),
         "governing_speed_deflection_kmh": res.deflection.speed_kmh,
-        "y_maxmax_m": res.deflection.value,
         "governing_train_moment": res.curves[res.moment.train].name(),
         "governing_speed_moment_kmh": res.moment.speed_kmh,
-        "m_maxmax_n_m": res.moment.value,
         "acceleration": g(a, "m_s2"),
         "deflection": g(&res.deflection, "m"),
         "moment": g(&res.moment, "n_m"),
         "acceleration_filter": res.acceleration_filter.name(),
-        "acceleration_cutoff_hz": res.acceleration_filter.cutoff_hz(),
         "limits_m_s2": {"ballasted": LIMIT_BALLASTED, "direct_fastening": LIMIT_DIRECT_FASTENING},
         "speeds_above_limit": {
             "ballasted": speeds_above(res, LIMIT_BALLASTED),
@@ -172,7 +172,13 @@ pub fn summary(method: &str, res: &TrainSweepResult) -> serde_json::Value {
         "quasi_static": res.curves.iter().map(|c| serde_json::json!({
             "train": c.name(), "y_m": c.quasi_static.0, "m_n_m": c.quasi_static.1,
         })).collect::<Vec<_>>(),
-    })
+    });
+    // the governing values under the schema's names (results/schema.rs)
+    summary[Q::MaxAbsAcceleration.name()] = a.value.into();
+    summary[Q::YMaxmax.name()] = res.deflection.value.into();
+    summary[Q::MMaxmax.name()] = res.moment.value.into();
+    summary[Q::AccelerationCutoffHz.name()] = res.acceleration_filter.cutoff_hz().into();
+    summary
 }
 
 /// sweep.csv, envelope.csv, resonances.csv and summary.json in `dir`.

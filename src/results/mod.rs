@@ -10,4 +10,5 @@ pub mod response;
 pub mod ride;
 pub mod run_result;
 pub mod running;
+pub mod schema;
 pub mod weighting;

@@ -262,8 +262,9 @@ pub fn mesh_quantities(rows: &[MeshRow]) -> Vec<MeshQuantity> {
             )
         })
         .collect();
-    all.push(("y_maxmax_m".into(), col(&|r| r.y_maxmax), None));
-    all.push(("m_maxmax_n_m".into(), col(&|r| r.m_maxmax), None));
+    use crate::results::schema::Q;
+    all.push((Q::YMaxmax.name().into(), col(&|r| r.y_maxmax), None));
+    all.push((Q::MMaxmax.name().into(), col(&|r| r.m_maxmax), None));
     let n_last = rows.len() - 1;
     all.into_iter()
         .filter(|(_, v, _)| !v.iter().all(|x| x.is_nan()))

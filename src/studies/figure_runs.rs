@@ -257,11 +257,10 @@ mod tests {
             speed_kmh: v,
             maxima: m,
             contact_loss: None,
-            airborne_s: None,
             refined: false,
             a_w_driver: None,
             a_w_passenger: None,
-            max_abs_acceleration: 0.0,
+            values: Default::default(),
         };
         let c = Critical {
             speed_kmh: crit,

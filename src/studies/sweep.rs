@@ -80,15 +80,13 @@ pub struct SweepPoint {
     /// the first instant a tyre would pull on the road at this speed (the run keeps it in
     /// contact, as the seed does, so the result is suspect from there on)
     pub contact_loss: Option<crate::results::run_result::ContactLoss>,
-    /// total time tyres spent in the air, s (`None`: bonded contact)
-    pub airborne_s: Option<f64>,
     /// a run of the Brent refinement, not of the grid
     pub refined: bool,
     /// ISO 2631-1 weighted r.m.s. at the seats while the vehicle is on the bridge, m/s²
     pub a_w_driver: Option<f64>,
     pub a_w_passenger: Option<f64>,
-    /// the largest deck acceleration over the envelope points, m/s², after the run's cut-off
-    pub max_abs_acceleration: f64,
+    /// the run's quantities as every file reports them (`results::schema`)
+    pub values: crate::results::schema::RunValues,
 }
 
 /// Which end of the speed range a critical speed sits on.
@@ -199,13 +197,20 @@ fn evaluate_on(
         speed_kmh: kmh,
         maxima: maxima(&r),
         contact_loss: r.contact_loss,
-        airborne_s: r.airborne_time(),
         refined: false,
         a_w_driver: crate::results::ride::a_w(&rated, &driver),
         a_w_passenger: crate::results::ride::a_w(&rated, &passenger),
-        max_abs_acceleration: r.max_acceleration().0,
+        values: sweep_values(&r),
     };
     Ok((p, keep.map(|_| r)))
+}
+
+/// A grid run's quantities; the probes' peaks are left out, since whether a run kept its
+/// probe histories (for the figures) must not change its row.
+fn sweep_values(r: &RunResult) -> crate::results::schema::RunValues {
+    let mut v = crate::results::schema::RunValues::of(r, None);
+    v.set(crate::results::schema::Q::MaxAbsProbeAcceleration, None);
+    v
 }
 
 /// Brent's method (golden section with parabolic steps; Brent, *Algorithms for Minimization

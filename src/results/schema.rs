@@ -1,0 +1,242 @@
+//! One definition of every scalar quantity a crossing reports (issue 25): its name (the CSV
+//! header and JSON key, with its unit), the unit, how its cells are printed, what it means
+//! (which points, which window, filtered or not), and, in `RunValues::of`, how it is computed.
+//! `summary.json`, `sweep.csv`, the train-sweep files and a study's `results.csv` take their
+//! names and values from here, so a name means one number in every file; `docs/outputs.md`
+//! lists the same definitions (`tests/schema_docs.rs` compares the two).
+
+use crate::results::response::{maxima, signed, Peak};
+use crate::results::run_result::RunResult;
+
+/// How a value is printed in a CSV cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Rust's shortest round-trip form (`{}`), for positions and speeds
+    Plain,
+    /// six decimals (`{:.6}`), for times and positions along the run
+    Fixed6,
+    /// ten significant digits in scientific form (`{:.9e}`), for responses
+    Sci9,
+}
+
+/// A reported quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Quantity {
+    /// CSV header and JSON key, ending in its unit (`_m`, `_s`, `_n`, `_n_m`, `_m_s2`, `_kmh`)
+    pub name: &'static str,
+    /// the unit in words ("1" for a ratio)
+    pub unit: &'static str,
+    pub format: Format,
+    pub definition: &'static str,
+}
+
+macro_rules! quantities {
+    ($($variant:ident = $name:literal, $unit:literal, $format:ident, $definition:literal;)*) => {
+        /// The scalar quantities of one crossing.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Q {
+            $($variant),*
+        }
+
+        impl Q {
+            /// Every quantity, in the order of the files.
+            pub const ALL: &'static [Q] = &[$(Q::$variant),*];
+
+            pub const fn spec(self) -> Quantity {
+                match self {
+                    $(Q::$variant => Quantity {
+                        name: $name,
+                        unit: $unit,
+                        format: Format::$format,
+                        definition: $definition,
+                    }),*
+                }
+            }
+
+            pub const fn name(self) -> &'static str {
+                self.spec().name
+            }
+        }
+    };
+}
+
+quantities! {
+    YMaxmax = "y_maxmax_m", "m", Sci9,
+        "largest magnitude of the deflection over the envelope points and the whole run (the seed's y_maxmax, §5)";
+    XMaxmax = "x_maxmax_m", "m", Plain, "deck coordinate of y_maxmax";
+    TMaxmax = "t_maxmax_s", "s", Fixed6, "time of y_maxmax";
+    XMaxCg = "x_max_cg_m", "m", Fixed6,
+        "deck coordinate of the vehicle's centre of gravity at t_maxmax";
+    MMaxmax = "m_maxmax_n_m", "N m", Sci9,
+        "largest magnitude of the bending moment over the envelope points and the whole run (the seed's M_maxmax)";
+    XMMaxmax = "x_m_maxmax_m", "m", Plain, "deck coordinate of m_maxmax";
+    TMMaxmax = "t_m_maxmax_s", "s", Fixed6, "time of m_maxmax";
+    XMMaxCg = "x_m_max_cg_m", "m", Fixed6,
+        "deck coordinate of the vehicle's centre of gravity at t_m_maxmax";
+    MSaggingMax = "m_sagging_max_n_m", "N m", Sci9,
+        "largest sagging moment (M < 0, M = −EI w''), as a magnitude ≥ 0, over the envelope points and the run";
+    XMSaggingMax = "x_m_sagging_max_m", "m", Plain, "deck coordinate of m_sagging_max";
+    TMSaggingMax = "t_m_sagging_max_s", "s", Fixed6, "time of m_sagging_max";
+    MHoggingMax = "m_hogging_max_n_m", "N m", Sci9,
+        "largest hogging moment (M > 0), ≥ 0, over the envelope points and the run";
+    XMHoggingMax = "x_m_hogging_max_m", "m", Plain, "deck coordinate of m_hogging_max";
+    TMHoggingMax = "t_m_hogging_max_s", "s", Fixed6, "time of m_hogging_max";
+    YDownMax = "y_down_max_m", "m", Sci9,
+        "largest downward deflection, as a magnitude ≥ 0, over the envelope points and the run";
+    XYDownMax = "x_y_down_max_m", "m", Plain, "deck coordinate of y_down_max";
+    TYDownMax = "t_y_down_max_s", "s", Fixed6, "time of y_down_max";
+    YUpMax = "y_up_max_m", "m", Sci9,
+        "largest upward deflection, ≥ 0, over the envelope points and the run";
+    XYUpMax = "x_y_up_max_m", "m", Plain, "deck coordinate of y_up_max";
+    TYUpMax = "t_y_up_max_s", "s", Fixed6, "time of y_up_max";
+    ShearMax = "shear_max_n", "N", Sci9,
+        "largest shear force, signed, over the envelope points and the run";
+    XShearMax = "x_shear_max_m", "m", Plain, "deck coordinate of shear_max";
+    TShearMax = "t_shear_max_s", "s", Fixed6, "time of shear_max";
+    ShearMin = "shear_min_n", "N", Sci9,
+        "smallest shear force, signed, over the envelope points and the run";
+    XShearMin = "x_shear_min_m", "m", Plain, "deck coordinate of shear_min";
+    TShearMin = "t_shear_min_s", "s", Fixed6, "time of shear_min";
+    StaticYMaxmax = "static_y_maxmax_m", "m", Sci9,
+        "y_maxmax of the quasi-static crossing: the same traffic's static axle loads at every instant, no inertia";
+    StaticMMaxmax = "static_m_maxmax_n_m", "N m", Sci9,
+        "m_maxmax of the quasi-static crossing";
+    DafDeflection = "daf_deflection", "1", Sci9,
+        "dynamic amplification of deflection, y_maxmax / static_y_maxmax (empty when the static value is 0)";
+    DafMoment = "daf_moment", "1", Sci9,
+        "dynamic amplification of moment, m_maxmax / static_m_maxmax (empty when the static value is 0)";
+    MaxAbsAcceleration = "max_abs_acceleration_m_s2", "m/s²", Sci9,
+        "largest magnitude of the deck acceleration over the envelope points and the run, after the run's cut-off (acceleration_filter)";
+    XMaxAbsAcceleration = "x_max_abs_acceleration_m", "m", Plain,
+        "deck coordinate of max_abs_acceleration";
+    TMaxAbsAcceleration = "t_max_abs_acceleration_s", "s", Fixed6,
+        "time of max_abs_acceleration";
+    MaxAbsProbeAcceleration = "max_abs_probe_acceleration_m_s2", "m/s²", Sci9,
+        "largest of the probes' peak acceleration magnitudes, after the run's cut-off (empty without probes or their histories)";
+    AccelerationCutoffHz = "acceleration_cutoff_hz", "Hz", Plain,
+        "the deck-acceleration cut-off the run applied (empty or null: none)";
+    TyreLiftOffT = "tyre_lift_off_t_s", "s", Fixed6,
+        "bonded contact: the first instant a tyre would pull on the road (empty: never)";
+    AirborneS = "airborne_s", "s", Fixed6,
+        "unilateral contact: the tyres' total time in the air (empty: bonded contact)";
+}
+
+/// A per-point quantity named from a template: `<point>` is a seat or the body's name.
+pub const A_W: Quantity = Quantity {
+    name: "a_w_<point>_m_s2",
+    unit: "m/s²",
+    format: Format::Sci9,
+    definition: "ISO 2631-1 frequency-weighted r.m.s. vertical acceleration (Wk) at <point> while the vehicle is on the bridge (comfort.from_s to comfort.to_s)",
+};
+
+/// The name of `A_W` at `point`.
+pub fn a_w_name(point: &str) -> String {
+    format!("a_w_{point}_m_s2")
+}
+
+/// The quantities of one crossing (`None`: an empty cell, JSON null).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunValues {
+    values: [Option<f64>; Q::ALL.len()],
+}
+
+impl Default for RunValues {
+    /// Every quantity empty.
+    fn default() -> RunValues {
+        RunValues {
+            values: [None; Q::ALL.len()],
+        }
+    }
+}
+
+impl RunValues {
+    /// Every quantity of `res`; `statics` is the quasi-static (y, M) maxima of the same
+    /// traffic, for the DAFs (`None`: not computed, and they stay empty).
+    pub fn of(res: &RunResult, statics: Option<(f64, f64)>) -> RunValues {
+        let (mx, sg) = (maxima(res), signed(res));
+        let (a, xa, ta) = res.max_acceleration();
+        let mut v = RunValues::default();
+        let mut put = |qs: [Q; 3], p: Peak| {
+            v.values[qs[0] as usize] = Some(p.value);
+            v.values[qs[1] as usize] = Some(p.x);
+            v.values[qs[2] as usize] = Some(p.t);
+        };
+        use Q::*;
+        put([YMaxmax, XMaxmax, TMaxmax], mx.deflection);
+        put([MMaxmax, XMMaxmax, TMMaxmax], mx.moment);
+        put([MSaggingMax, XMSaggingMax, TMSaggingMax], mx.sagging);
+        put([MHoggingMax, XMHoggingMax, TMHoggingMax], mx.hogging);
+        put([YDownMax, XYDownMax, TYDownMax], sg.down);
+        put([YUpMax, XYUpMax, TYUpMax], sg.up);
+        put([ShearMax, XShearMax, TShearMax], sg.shear_max);
+        put([ShearMin, XShearMin, TShearMin], sg.shear_min);
+        v.set(XMaxCg, Some(mx.deflection.x_cg));
+        v.set(XMMaxCg, Some(mx.moment.x_cg));
+        if let Some((ys, ms)) = statics {
+            v.set(StaticYMaxmax, Some(ys));
+            v.set(StaticMMaxmax, Some(ms));
+            v.set(DafDeflection, daf(mx.deflection.value, ys));
+            v.set(DafMoment, daf(mx.moment.value, ms));
+        }
+        v.set(MaxAbsAcceleration, Some(a));
+        v.set(XMaxAbsAcceleration, Some(xa));
+        v.set(TMaxAbsAcceleration, Some(ta));
+        // the probes' peaks exist only where their histories were kept (a sweep's grid runs
+        // keep none)
+        let probes = &res.probe_max_abs_acceleration;
+        let kept = res.probe_acceleration.iter().any(|h| !h.is_empty());
+        let probe_peak = probes.iter().fold(0.0f64, |m, &x| m.max(x));
+        v.set(
+            MaxAbsProbeAcceleration,
+            (!probes.is_empty() && kept).then_some(probe_peak),
+        );
+        v.set(AccelerationCutoffHz, res.acceleration_filter.cutoff_hz());
+        v.set(TyreLiftOffT, res.contact_loss.map(|c| c.t));
+        v.set(AirborneS, res.airborne_time());
+        v
+    }
+
+    pub fn get(&self, q: Q) -> Option<f64> {
+        self.values[q as usize]
+    }
+
+    pub fn set(&mut self, q: Q, value: Option<f64>) {
+        self.values[q as usize] = value;
+    }
+}
+
+/// A dynamic amplification factor: dynamic over static, none for a zero static value.
+pub fn daf(dynamic: f64, statics: f64) -> Option<f64> {
+    (statics > 0.0).then(|| dynamic / statics)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_end_in_their_unit() {
+        let mut seen = std::collections::BTreeSet::new();
+        for q in Q::ALL {
+            let s = q.spec();
+            assert!(seen.insert(s.name), "{} twice", s.name);
+            let suffix = match s.unit {
+                "m" => "_m",
+                "s" => "_s",
+                "N" => "_n",
+                "N m" => "_n_m",
+                "m/s²" => "_m_s2",
+                "Hz" => "_hz",
+                "1" => "",
+                u => panic!("{}: unit {u}", s.name),
+            };
+            assert!(s.name.ends_with(suffix), "{}", s.name);
+        }
+    }
+
+    #[test]
+    fn a_zero_static_value_has_no_amplification() {
+        assert_eq!(daf(2.0, 0.0), None);
+        assert_eq!(daf(3.0, 2.0), Some(1.5));
+    }
+}
