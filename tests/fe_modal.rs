@@ -320,7 +320,7 @@ fn bad_selections_are_refused() {
     let err = |m: Method, s: &Scenario| s.run_with(m).unwrap_err();
     let e = err(fe_modal(0), &sc);
     assert_eq!(e.exit_code(), 2);
-    assert!(e.to_string().contains("--modes must be at least 1"), "{e}");
+    assert!(e.to_string().contains("`modes` must be at least 1"), "{e}");
     // the seed span's f1 = 0.2108 Hz
     let below = Method::FeModal {
         modes: ModeSelection::UpToHz(0.1),
