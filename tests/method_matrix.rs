@@ -432,7 +432,11 @@ fn unilateral_contact() {
     let e = refused(
         &sc,
         MODAL,
-        &["modal method", "unilateral", "--method fe or fe-modal"],
+        &[
+            "modal method",
+            "unilateral",
+            "the FE methods (fe or fe-modal)",
+        ],
     );
     assert!(
         matches!(e, VbiError::Input { ref key, .. } if key == "run.contact"),
@@ -442,7 +446,11 @@ fn unilateral_contact() {
         "unilateral",
         &text(BRIDGE, QUARTER_CAR, &drop_road(0.15), unilateral),
         &["--method", "modal"],
-        &["modal method", "unilateral", "--method fe or fe-modal"],
+        &[
+            "modal method",
+            "unilateral",
+            "the FE methods (fe or fe-modal)",
+        ],
     );
 }
 
@@ -492,14 +500,15 @@ fn timoshenko_beam() {
         fe_modal(),
         bound(3e-3, 2e-3, 2e-3, 5e-3),
     );
-    let words = ["modal method", "Timoshenko", "fixed–pinned", "--method fe"];
-    let e = refused(&sc, MODAL, &words);
+    let words = ["modal method", "Timoshenko", "fixed–pinned"];
+    // the library names the parameter, the CLI its flag
+    let e = refused(&sc, MODAL, &[&words[..], &["method = \"fe\""]].concat());
     assert!(matches!(e, VbiError::Usage(_)), "{e:?}");
     cli_refused(
         "timoshenko",
         &text(&ends, HALF_CAR, SMOOTH, ""),
         &["--method", "modal"],
-        &words,
+        &[&words[..], &["--method fe"]].concat(),
     );
 }
 
@@ -536,14 +545,15 @@ fn several_spans() {
         fe_modal(),
         bound(5e-4, 4.5e-4, 8e-4, 1.1e-3),
     );
-    let words = ["modal method", "single span", "--method fe"];
-    let e = refused(&sc, MODAL, &words);
+    let words = ["modal method", "single span"];
+    // the library names the parameter, the CLI its flag
+    let e = refused(&sc, MODAL, &[&words[..], &["method = \"fe\""]].concat());
     assert!(matches!(e, VbiError::Usage(_)), "{e:?}");
     cli_refused(
         "spans",
         &text(&spans, HALF_CAR, SMOOTH, ""),
         &["--method", "modal"],
-        &words,
+        &[&words[..], &["--method fe"]].concat(),
     );
 }
 
@@ -564,14 +574,15 @@ fn elastic_supports() {
         fe_modal(),
         bound(7e-5, 8e-6, 6e-5, 2.5e-4),
     );
-    let words = ["modal method", "elastic", "--method fe"];
-    let e = refused(&sc, MODAL, &words);
+    let words = ["modal method", "elastic"];
+    // the library names the parameter, the CLI its flag
+    let e = refused(&sc, MODAL, &[&words[..], &["method = \"fe\""]].concat());
     assert!(matches!(e, VbiError::Usage(_)), "{e:?}");
     cli_refused(
         "elastic",
         &text(&bridge, HALF_CAR, SMOOTH, ""),
         &["--method", "modal"],
-        &words,
+        &[&words[..], &["--method fe"]].concat(),
     );
 }
 
@@ -596,8 +607,9 @@ fn non_uniform_sections() {
     let d = diff(&fe, &uniform);
     eprintln!("stepped against uniform: {d}");
     assert!(d.deflection > 0.03, "{d}");
-    let words = ["modal method", "uniform section", "--method fe"];
-    let e = refused(&sc, MODAL, &words);
+    let words = ["modal method", "uniform section"];
+    // the library names the parameter, the CLI its flag
+    let e = refused(&sc, MODAL, &[&words[..], &["method = \"fe\""]].concat());
     assert!(matches!(e, VbiError::Usage(_)), "{e:?}");
     // through the command line: the stepped mesh file of tests/nonuniform.rs
     let mesh = Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes/stepped-bridge.toml");
@@ -606,7 +618,7 @@ fn non_uniform_sections() {
         "stepped",
         &format!("{bridge}{HALF_CAR}{SMOOTH}[run]\nprobes = [50.0]\n"),
         &["--method", "modal"],
-        &words,
+        &[&words[..], &["--method fe"]].concat(),
     );
 }
 

@@ -4,18 +4,18 @@
 
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::{describe_dof, BridgeSystem};
-use crate::fe::flight::Flight;
 use crate::fe::newmark::Newmark;
 use crate::fe::prepared::PreparedBridge;
 use crate::fe::probe::FeSampler;
 use crate::fe::stepper::Stepper;
 use crate::fe::time_loop::{self, Solver};
+use crate::fe::vehicle_side::VehicleSide;
 use crate::model::mesh::Mesh;
 use crate::model::road::Road;
 use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
 use crate::model::vehicle::VehicleSystem;
-use crate::results::recorder::{Recorder, VehicleSample};
+use crate::results::recorder::Recorder;
 use crate::results::run_result::RunResult;
 
 /// Run one crossing (the bridge is prepared for this run alone).
@@ -80,16 +80,12 @@ impl Solver for FeRun<'_> {
         self.stepper.step(step)
     }
 
-    fn forces(&self) -> &[f64] {
-        &self.stepper.forces
-    }
-
     fn axle_x(&self, t: f64, a: usize) -> f64 {
         self.stepper.axle_x(t, a)
     }
 
-    fn flight(&self) -> Option<&Flight> {
-        self.stepper.flight.as_ref()
+    fn vehicle(&self) -> &VehicleSide {
+        &self.stepper.veh
     }
 
     fn energy(&mut self) -> f64 {
@@ -101,12 +97,7 @@ impl Solver for FeRun<'_> {
         let (prep, s) = (self.prep, &self.stepper);
         let t = step as f64 * prep.nm.dt;
         self.sampler.sample(rec, &s.y, &s.yd, &s.ydd, &s.loads);
-        let sample = VehicleSample {
-            z: &s.z,
-            zd: &s.zd,
-            zdd: &s.zdd,
-            forces: &s.forces,
-        };
+        let sample = s.veh.sample();
         rec.record(step, t, s.front_x(t), sample)
             .map_err(|i| nonfinite(prep, s, rec, i, step, t))
     }
@@ -132,7 +123,7 @@ fn nonfinite(
     let what = match bad(y).or_else(|| bad(ydd)).or_else(|| bad(yd)) {
         Some(d) => describe_dof(mesh, sys, d),
         None => res
-            .nonfinite_vehicle_dof(&s.z)
+            .nonfinite_vehicle_dof(&s.veh.z)
             .or_else(|| largest().and_then(|d| describe_dof(mesh, sys, d))),
     }
     .unwrap_or_else(|| format!("the field at x = {} m", res.nodes[i]));

@@ -12,7 +12,6 @@
 //! an impulse of O(dt²) per event, so the usual second order in dt is kept
 //! (`tests/unilateral.rs` measures it).
 
-use crate::error::Result;
 use crate::model::vehicle::{Contact, VehicleSystem};
 use nalgebra::DMatrix;
 
@@ -169,44 +168,4 @@ impl Flight {
             }
         }
     }
-}
-
-/// A stepper whose steps may be taken again for a change of contact set (direct FE, fe-modal).
-pub trait Switching {
-    fn flight_slot(&mut self) -> &mut Option<Flight>;
-    /// One trial step with the current contact set.
-    fn advance(&mut self, step: usize) -> Result<()>;
-    /// The state: bridge y, ẏ, ÿ (or q, q̇, q̈), vehicle z, ż, z̈.
-    fn state(&mut self) -> [&mut [f64]; 6];
-    /// The tyre forces (grounded) and compressions (airborne) after the trial.
-    fn indicators(&self) -> (&[f64], &[f64]);
-    /// The vehicle's effective matrix and its inverse.
-    fn vehicle_matrices(&mut self) -> (&mut DMatrix<f64>, &mut DMatrix<f64>);
-}
-
-/// Advance `s` from step − 1 to `step` at t = step dt: with unilateral contact a step in which
-/// a tyre leaves or meets the road is taken again with the new contact set.
-pub fn step_switching(s: &mut impl Switching, step: usize, dt: f64) -> Result<()> {
-    let Some(mut fl) = s.flight_slot().take() else {
-        return s.advance(step);
-    };
-    let t = step as f64 * dt;
-    fl.save(s.state().map(|v| &*v));
-    let mut out = Ok(());
-    for _ in 0..=MAX_SWITCHES {
-        *s.flight_slot() = Some(fl);
-        out = s.advance(step);
-        fl = s.flight_slot().take().expect("put back above");
-        let (force, gap) = s.indicators();
-        if out.is_err() || !fl.check(t, dt, force, gap) {
-            break;
-        }
-        fl.restore(s.state());
-        let (av, av_inv) = s.vehicle_matrices();
-        fl.matrices(av, av_inv);
-    }
-    let (force, gap) = s.indicators();
-    fl.accept(force, gap);
-    *s.flight_slot() = Some(fl);
-    out
 }

@@ -23,4 +23,6 @@ pub mod recovery;
 pub mod residual;
 pub mod statics;
 pub mod stepper;
+pub mod switching;
 pub mod time_loop;
+pub mod vehicle_side;

@@ -12,18 +12,18 @@ use crate::error::{Result, VbiError};
 use crate::fe::contact::ContactPoint;
 use crate::fe::coupling::{initial_acceleration, ContactTerms};
 use crate::fe::factor::SpdFactor;
-use crate::fe::flight::{step_switching, Flight, Switching};
 use crate::fe::newmark::Newmark;
 use crate::fe::prepared::PreparedBridge;
 use crate::fe::recovery::PointLoad;
+use crate::fe::switching::{step_switching, Switching};
+use crate::fe::vehicle_side::VehicleSide;
 use crate::model::contact_kinematics::{
     airborne_load, compression, force, no_bridge, step_terms, AxleMotion,
 };
 use crate::model::road::Road;
-use crate::model::run_params::{ContactModel, RunParams};
+use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
 use crate::model::vehicle::VehicleSystem;
-use nalgebra::DMatrix;
 
 /// The state of a crossing and the scratch of its steps.
 pub struct Stepper<'a> {
@@ -34,20 +34,12 @@ pub struct Stepper<'a> {
     params: &'a RunParams,
     pub nm: Newmark,
     factor: SpdFactor,
-    av: DMatrix<f64>,
-    av_inv: DMatrix<f64>,
     c_over_m: Option<f64>,
     n: usize,
     /// bridge state, padded with one zero slot for constrained DOFs
     pub y: Vec<f64>,
     pub yd: Vec<f64>,
     pub ydd: Vec<f64>,
-    /// vehicle state
-    pub z: Vec<f64>,
-    pub zd: Vec<f64>,
-    pub zdd: Vec<f64>,
-    /// contact forces of the instant, compressive positive, N
-    pub forces: Vec<f64>,
     /// the forces as point loads on the bridge (for the nodal recovery)
     pub loads: Vec<PointLoad>,
     yds: Vec<f64>,
@@ -68,10 +60,8 @@ pub struct Stepper<'a> {
     dz0: Vec<f64>,
     zres: Vec<f64>,
     dz: Vec<f64>,
-    /// unilateral contact (`None`: bonded tyres)
-    pub flight: Option<Flight>,
-    /// per axle: an airborne tyre's compression P + k_t (w − z_j), N
-    gap: Vec<f64>,
+    /// the vehicle DOFs, tyre forces, A_v and contact states
+    pub veh: VehicleSide,
 }
 
 impl<'a> Stepper<'a> {
@@ -87,15 +77,7 @@ impl<'a> Stepper<'a> {
         let factor = prep.factor_for(params)?;
         let nm = prep.nm;
         let (n, nv, na) = (sys.size(), vehicle.dofs(), vehicle.axles.len());
-        // vehicle: A_v = K_v + a0 M_v + a1 C_v (tyres grounded), inverted once
-        let av = &vehicle.stiffness + &vehicle.mass * nm.a0 + &vehicle.damping * nm.a1;
-        let av_inv = if nv > 0 {
-            av.clone().try_inverse().ok_or_else(|| {
-                VbiError::Numerical("the vehicle's effective matrix is singular".into())
-            })?
-        } else {
-            DMatrix::zeros(0, 0)
-        };
+        let veh = VehicleSide::new(vehicle, &nm, params.contact, n + 1)?;
         let mut s = Stepper {
             prep,
             traffic,
@@ -104,17 +86,11 @@ impl<'a> Stepper<'a> {
             params,
             nm,
             factor,
-            av,
-            av_inv,
             c_over_m: sys.mass_proportional_damping(),
             n,
             y: vec![0.0; n + 1],
             yd: vec![0.0; n + 1],
             ydd: vec![0.0; n + 1],
-            z: vec![0.0; nv],
-            zd: vec![0.0; nv],
-            zdd: vec![0.0; nv],
-            forces: vehicle.axles.iter().map(|ax| ax.static_load).collect(),
             loads: Vec::with_capacity(na),
             yds: vec![0.0; n + 1],
             ydds: vec![0.0; n + 1],
@@ -133,12 +109,8 @@ impl<'a> Stepper<'a> {
             dz0: vec![0.0; nv],
             zres: vec![0.0; nv],
             dz: vec![0.0; nv],
-            flight: None,
-            gap: vec![0.0; na],
+            veh,
         };
-        if params.contact == ContactModel::Unilateral {
-            s.flight = Some(Flight::new(vehicle, &s.av, &s.av_inv, nm.a1, n + 1));
-        }
         let x_start: Vec<f64> = (0..na).map(|a| s.axle_x(0.0, a)).collect();
         initial_acceleration(mesh, sys, vehicle, |a| x_start[a], &mut s.ydd)?;
         for (a, &x) in x_start.iter().enumerate() {
@@ -146,7 +118,7 @@ impl<'a> Stepper<'a> {
                 s.loads.push(PointLoad {
                     element: c.element,
                     n: c.n,
-                    force: -s.forces[a],
+                    force: -s.veh.forces[a],
                 });
             }
         }
@@ -183,9 +155,9 @@ impl<'a> Stepper<'a> {
         self.right_hand_sides();
         self.contact_terms(t);
         // Z0 = A_v⁻¹ r_v
-        let nv = self.z.len();
+        let nv = self.veh.z.len();
         for i in 0..nv {
-            self.z0[i] = (0..nv).map(|j| self.av_inv[(i, j)] * self.rv[j]).sum();
+            self.z0[i] = (0..nv).map(|j| self.veh.av_inv[(i, j)] * self.rv[j]).sum();
         }
         // one solve: [b | n_a for coupled axles]
         let n = self.n;
@@ -193,9 +165,9 @@ impl<'a> Stepper<'a> {
         let cols = self.terms.fill_columns(n, &mut self.block);
         self.factor
             .solve_in_place(&mut self.block[..n * cols], cols);
-        self.terms.assemble(n, &self.av_inv, &self.block);
+        self.terms.assemble(n, &self.veh.av_inv, &self.block);
         self.y0[..n].copy_from_slice(&self.block[..n]);
-        let (av_inv, block) = (&self.av_inv, &self.block);
+        let (av_inv, block) = (&self.veh.av_inv, &self.block);
         if !self.terms.solve(
             n,
             av_inv,
@@ -203,7 +175,7 @@ impl<'a> Stepper<'a> {
             &self.y0,
             &self.z0,
             &mut self.y,
-            &mut self.z,
+            &mut self.veh.z,
         ) {
             return Err(singular());
         }
@@ -218,7 +190,13 @@ impl<'a> Stepper<'a> {
             &mut self.yd[..n],
             &mut self.ydd[..n],
         );
-        nm.correct(&self.z, &self.zds, &self.zdds, &mut self.zd, &mut self.zdd);
+        nm.correct(
+            &self.veh.z,
+            &self.zds,
+            &self.zdds,
+            &mut self.veh.zd,
+            &mut self.veh.zdd,
+        );
         self.contact_forces();
         Ok(())
     }
@@ -234,7 +212,13 @@ impl<'a> Stepper<'a> {
             &mut self.yds[..n],
             &mut self.ydds[..n],
         );
-        nm.predict(&self.z, &self.zd, &self.zdd, &mut self.zds, &mut self.zdds);
+        nm.predict(
+            &self.veh.z,
+            &self.veh.zd,
+            &self.veh.zdd,
+            &mut self.zds,
+            &mut self.zdds,
+        );
         match self.c_over_m {
             Some(r) => {
                 for i in 0..n {
@@ -250,7 +234,7 @@ impl<'a> Stepper<'a> {
             ),
         }
         self.rb.iter_mut().for_each(|v| *v = -*v);
-        let (veh, nv) = (self.vehicle, self.z.len());
+        let (veh, nv) = (self.vehicle, self.veh.z.len());
         for i in 0..nv {
             let mut s = 0.0;
             for j in 0..nv {
@@ -276,7 +260,7 @@ impl<'a> Stepper<'a> {
             tm.on[a] = cp;
             self.motion[a] = m;
             tm.kappa[a] = 0.0;
-            if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+            if self.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
                 if let Some((dof, q)) = airborne_load(ax, &self.zds) {
                     self.rv[dof] += q;
                 }
@@ -326,7 +310,13 @@ impl<'a> Stepper<'a> {
     /// the bridge's with K y in deformation form, solved with the same factor. False when the
     /// contact system is singular.
     fn refine(&mut self) -> bool {
-        let (mesh, sys, nm, n, nv) = (self.prep.mesh, self.prep.sys, self.nm, self.n, self.z.len());
+        let (mesh, sys, nm, n, nv) = (
+            self.prep.mesh,
+            self.prep.sys,
+            self.nm,
+            self.n,
+            self.veh.z.len(),
+        );
         sys.effective_residual(
             mesh,
             nm.a0,
@@ -340,7 +330,7 @@ impl<'a> Stepper<'a> {
         for &b in &tm.active {
             let cb = tm.on[b].as_ref().expect("active axles are on the bridge");
             let coef = cb.dot(&tm.h[b], &self.y)
-                - tm.tyre_dof[b].map_or(0.0, |jb| tm.kappa[b] * self.z[jb]);
+                - tm.tyre_dof[b].map_or(0.0, |jb| tm.kappa[b] * self.veh.z[jb]);
             for k in 0..4 {
                 if cb.dofs[k] < n {
                     self.y0[cb.dofs[k]] -= cb.n[k] * coef;
@@ -348,7 +338,7 @@ impl<'a> Stepper<'a> {
             }
         }
         for i in 0..nv {
-            let s: f64 = (0..nv).map(|j| self.av[(i, j)] * self.z[j]).sum();
+            let s: f64 = (0..nv).map(|j| self.veh.av[(i, j)] * self.veh.z[j]).sum();
             self.dz0[i] = self.rv[i] - s;
         }
         for &c in &tm.active {
@@ -360,10 +350,10 @@ impl<'a> Stepper<'a> {
             }
         }
         for i in 0..nv {
-            self.zres[i] = (0..nv).map(|j| self.av_inv[(i, j)] * self.dz0[j]).sum();
+            self.zres[i] = (0..nv).map(|j| self.veh.av_inv[(i, j)] * self.dz0[j]).sum();
         }
         self.factor.solve_in_place(&mut self.y0[..n], 1);
-        let (av_inv, block) = (&self.av_inv, &self.block);
+        let (av_inv, block) = (&self.veh.av_inv, &self.block);
         if !self.terms.solve(
             n,
             av_inv,
@@ -379,26 +369,26 @@ impl<'a> Stepper<'a> {
             self.y[i] += self.dy[i];
         }
         for i in 0..nv {
-            self.z[i] += self.dz[i];
+            self.veh.z[i] += self.dz[i];
         }
         true
     }
 
     /// The contact forces (compressive positive) and their point loads from the new state.
     fn contact_forces(&mut self) {
-        let (y, yd, ydd, z, zd) = (&self.y, &self.yd, &self.ydd, &self.z, &self.zd);
+        let (y, yd, ydd, z, zd) = (&self.y, &self.yd, &self.ydd, &self.veh.z, &self.veh.zd);
         for (a, ax) in self.vehicle.axles.iter().enumerate() {
             let m = &self.motion[a];
             let on = self.terms.on[a];
-            if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
-                self.gap[a] = match &on {
+            if self.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+                self.veh.gap[a] = match &on {
                     Some(c) => compression(ax, m, c.reader(y, yd, ydd), z),
                     None => compression(ax, m, no_bridge, z),
                 };
-                self.forces[a] = 0.0;
+                self.veh.forces[a] = 0.0;
                 continue;
             }
-            self.forces[a] = match &on {
+            self.veh.forces[a] = match &on {
                 Some(c) => force(ax, m, c.reader(y, yd, ydd), z, zd),
                 None => force(ax, m, no_bridge, z, zd),
             };
@@ -409,7 +399,7 @@ impl<'a> Stepper<'a> {
                 self.loads.push(PointLoad {
                     element: c.element,
                     n: c.n,
-                    force: -self.forces[a],
+                    force: -self.veh.forces[a],
                 });
             }
         }
@@ -425,30 +415,11 @@ impl<'a> Stepper<'a> {
 }
 
 impl Switching for Stepper<'_> {
-    fn flight_slot(&mut self) -> &mut Option<Flight> {
-        &mut self.flight
-    }
-
     fn advance(&mut self, step: usize) -> Result<()> {
         self.trial(step)
     }
 
-    fn state(&mut self) -> [&mut [f64]; 6] {
-        [
-            &mut self.y,
-            &mut self.yd,
-            &mut self.ydd,
-            &mut self.z,
-            &mut self.zd,
-            &mut self.zdd,
-        ]
-    }
-
-    fn indicators(&self) -> (&[f64], &[f64]) {
-        (&self.forces, &self.gap)
-    }
-
-    fn vehicle_matrices(&mut self) -> (&mut DMatrix<f64>, &mut DMatrix<f64>) {
-        (&mut self.av, &mut self.av_inv)
+    fn sides(&mut self) -> ([&mut [f64]; 3], &mut VehicleSide) {
+        ([&mut self.y, &mut self.yd, &mut self.ydd], &mut self.veh)
     }
 }

@@ -7,7 +7,7 @@
 //! (`model/contact_kinematics.rs`) and the recorder.
 
 use crate::error::Result;
-use crate::fe::flight::Flight;
+use crate::fe::vehicle_side::VehicleSide;
 use crate::model::run_params::RunParams;
 use crate::results::recorder::Recorder;
 
@@ -15,12 +15,11 @@ use crate::results::recorder::Recorder;
 pub trait Solver {
     /// Advance from step − 1 to `step` (t = step dt). Allocates nothing.
     fn step(&mut self, step: usize) -> Result<()>;
-    /// The contact forces of the instant, compressive positive, N.
-    fn forces(&self) -> &[f64];
     /// Deck coordinate of axle `a` at time t.
     fn axle_x(&self, t: f64, a: usize) -> f64;
-    /// The tyres' contact states (`None`: bonded contact).
-    fn flight(&self) -> Option<&Flight>;
+    /// The vehicle side: contact forces of the instant (compressive positive, N) and the
+    /// tyres' contact states (`None`: bonded contact).
+    fn vehicle(&self) -> &VehicleSide;
     /// The bridge's mechanical energy.
     fn energy(&mut self) -> f64;
     /// Keep the instant of `step` in `rec` (fields, probes, vehicle); an error names where
@@ -44,19 +43,19 @@ pub fn run(
         crate::progress::step(step);
         solver.step(step)?;
         let t = step as f64 * params.dt;
-        for (a, &f) in solver.forces().iter().enumerate() {
+        for (a, &f) in solver.vehicle().forces.iter().enumerate() {
             // only a tensile force is kept (`Recorder::contact_force`)
             if f < 0.0 {
                 rec.contact_force(a, t, solver.axle_x(t, a), f);
             }
         }
-        if let Some(fl) = solver.flight() {
+        if let Some(fl) = &solver.vehicle().flight {
             for (a, &te) in fl.event_t.iter().enumerate() {
                 if !te.is_nan() {
                     rec.contact_event(a, te, solver.axle_x(te, a), fl.airborne[a]);
                 }
             }
-            rec.landing_forces(solver.forces());
+            rec.landing_forces(&solver.vehicle().forces);
         }
         if params.record_energy {
             rec.energy(solver.energy());

@@ -15,12 +15,12 @@ pub mod static_correction;
 pub mod stepper;
 
 use crate::error::{Result, VbiError};
-use crate::fe::flight::Flight;
 use crate::fe::time_loop::{self, Solver};
+use crate::fe::vehicle_side::VehicleSide;
 use crate::model::road::Road;
 use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
-use crate::results::recorder::{Recorder, VehicleSample};
+use crate::results::recorder::Recorder;
 use crate::results::run_result::{AccelerationFilter, RunResult};
 pub use basis::ModalBridge;
 use sampler::ModalSampler;
@@ -74,16 +74,12 @@ impl Solver for FeModalRun<'_> {
         self.stepper.step(step)
     }
 
-    fn forces(&self) -> &[f64] {
-        &self.stepper.forces
-    }
-
     fn axle_x(&self, t: f64, a: usize) -> f64 {
         self.stepper.axle_x(t, a)
     }
 
-    fn flight(&self) -> Option<&Flight> {
-        self.stepper.flight.as_ref()
+    fn vehicle(&self) -> &VehicleSide {
+        &self.stepper.veh
     }
 
     fn energy(&mut self) -> f64 {
@@ -104,16 +100,11 @@ fn record(
 ) -> Result<()> {
     let t = step as f64 * s.nm.dt;
     sampler.sample(rec, &s.q, &s.qd, &s.qdd, &s.loads)?;
-    let sample = VehicleSample {
-        z: &s.z,
-        zd: &s.zd,
-        zdd: &s.zdd,
-        forces: &s.forces,
-    };
+    let sample = s.veh.sample();
     rec.record(step, t, s.front_x(t), sample).map_err(|i| {
         let what = rec
             .result()
-            .nonfinite_vehicle_dof(&s.z)
+            .nonfinite_vehicle_dof(&s.veh.z)
             .unwrap_or_else(|| format!("the field at x = {} m", rec.result().nodes[i]));
         VbiError::Numerical(format!(
             "the fe-modal state became non-finite at step {step} (t = {t:.6} s), first at {what}; check the inputs for extreme values"

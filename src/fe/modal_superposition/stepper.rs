@@ -11,16 +11,16 @@
 use crate::error::{Result, VbiError};
 use crate::fe::contact::ContactPoint;
 use crate::fe::dense_lu;
-use crate::fe::flight::{step_switching, Flight, Switching};
 use crate::fe::modal_superposition::basis::ModalBridge;
 use crate::fe::newmark::Newmark;
 use crate::fe::recovery::PointLoad;
+use crate::fe::switching::{step_switching, Switching};
+use crate::fe::vehicle_side::VehicleSide;
 use crate::model::contact_kinematics::AxleMotion;
 use crate::model::road::Road;
-use crate::model::run_params::{ContactModel, RunParams};
+use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
 use crate::model::vehicle::{Contact, VehicleSystem};
-use nalgebra::DMatrix;
 
 /// The state of an fe-modal crossing and the scratch of its steps.
 pub struct ModalStepper<'a> {
@@ -34,18 +34,10 @@ pub struct ModalStepper<'a> {
     ab: Vec<f64>,
     ab_lu: Vec<f64>,
     ab_swaps: Vec<usize>,
-    av: DMatrix<f64>,
-    av_inv: DMatrix<f64>,
     /// modal state
     pub q: Vec<f64>,
     pub qd: Vec<f64>,
     pub qdd: Vec<f64>,
-    /// vehicle state
-    pub z: Vec<f64>,
-    pub zd: Vec<f64>,
-    pub zdd: Vec<f64>,
-    /// contact forces of the instant, compressive positive, N
-    pub forces: Vec<f64>,
     /// the forces as point loads on the bridge (for the nodal recovery)
     pub loads: Vec<PointLoad>,
     qs: Vec<f64>,
@@ -77,10 +69,8 @@ pub struct ModalStepper<'a> {
     vehicle_axles: Vec<(usize, usize, bool)>,
     /// every axle a constant force: the contact forces never change
     force_only: bool,
-    /// unilateral contact (`None`: bonded tyres)
-    pub flight: Option<Flight>,
-    /// per axle: an airborne tyre's compression P + k_t (w − z_j), N
-    gap: Vec<f64>,
+    /// the vehicle DOFs, tyre forces, A_v and contact states
+    pub veh: VehicleSide,
 }
 
 impl<'a> ModalStepper<'a> {
@@ -108,14 +98,7 @@ impl<'a> ModalStepper<'a> {
                 "the modal effective matrix is singular".into(),
             ));
         }
-        let av = &vehicle.stiffness + &vehicle.mass * nm_.a0 + &vehicle.damping * nm_.a1;
-        let av_inv = if nv > 0 {
-            av.clone().try_inverse().ok_or_else(|| {
-                VbiError::Numerical("the vehicle's effective matrix is singular".into())
-            })?
-        } else {
-            DMatrix::zeros(0, 0)
-        };
+        let veh = VehicleSide::new(vehicle, &nm_, params.contact, m)?;
         let mut s = ModalStepper {
             basis,
             traffic,
@@ -126,15 +109,9 @@ impl<'a> ModalStepper<'a> {
             ab,
             ab_lu,
             ab_swaps,
-            av,
-            av_inv,
             q: vec![0.0; m],
             qd: vec![0.0; m],
             qdd: vec![0.0; m],
-            z: vec![0.0; nv],
-            zd: vec![0.0; nv],
-            zdd: vec![0.0; nv],
-            forces: vehicle.axles.iter().map(|ax| ax.static_load).collect(),
             loads: Vec::with_capacity(na),
             qs: vec![0.0; m],
             qdds: vec![0.0; m],
@@ -155,12 +132,8 @@ impl<'a> ModalStepper<'a> {
             deck_axles: Vec::with_capacity(na),
             vehicle_axles: vehicle_axles(traffic),
             force_only: vehicle.axles.iter().all(|ax| ax.contact == Contact::Force),
-            flight: None,
-            gap: vec![0.0; na],
+            veh,
         };
-        if params.contact == ContactModel::Unilateral {
-            s.flight = Some(Flight::new(vehicle, &s.av, &s.av_inv, nm_.a1, m));
-        }
         s.initial_acceleration()?;
         for a in 0..na {
             let x = s.axle_x(0.0, a);
@@ -168,7 +141,7 @@ impl<'a> ModalStepper<'a> {
                 s.loads.push(PointLoad {
                     element: c.element,
                     n: c.n,
-                    force: -s.forces[a],
+                    force: -s.veh.forces[a],
                 });
             }
         }
@@ -254,9 +227,15 @@ impl<'a> ModalStepper<'a> {
     /// One Newmark step with the current contact set.
     fn trial(&mut self, step: usize) -> Result<()> {
         let t = step as f64 * self.params.dt;
-        let (m, nv, nm) = (self.q.len(), self.z.len(), self.nm);
+        let (m, nv, nm) = (self.q.len(), self.veh.z.len(), self.nm);
         nm.predict(&self.q, &self.qd, &self.qdd, &mut self.qs, &mut self.qdds);
-        nm.predict(&self.z, &self.zd, &self.zdd, &mut self.zs, &mut self.zdds);
+        nm.predict(
+            &self.veh.z,
+            &self.veh.zd,
+            &self.veh.zdd,
+            &mut self.zs,
+            &mut self.zdds,
+        );
         let c = &self.basis.damping;
         for i in 0..m {
             let cq: f64 = (0..m).map(|j| c[i * m + j] * self.qs[j]).sum();
@@ -275,7 +254,9 @@ impl<'a> ModalStepper<'a> {
             self.q.copy_from_slice(&self.rhs[..m]);
             dense_lu::solve(&self.ab_lu, &self.ab_swaps, m, m, &mut self.q);
             for i in 0..nv {
-                self.z[i] = (0..nv).map(|j| self.av_inv[(i, j)] * self.rhs[m + j]).sum();
+                self.veh.z[i] = (0..nv)
+                    .map(|j| self.veh.av_inv[(i, j)] * self.rhs[m + j])
+                    .sum();
             }
         } else if !self.coupled_solve() {
             return Err(VbiError::Numerical(format!(
@@ -283,7 +264,13 @@ impl<'a> ModalStepper<'a> {
             )));
         }
         nm.correct(&self.q, &self.qs, &self.qdds, &mut self.qd, &mut self.qdd);
-        nm.correct(&self.z, &self.zs, &self.zdds, &mut self.zd, &mut self.zdd);
+        nm.correct(
+            &self.veh.z,
+            &self.zs,
+            &self.zdds,
+            &mut self.veh.zd,
+            &mut self.veh.zdd,
+        );
         self.contact_forces(t);
         Ok(())
     }
@@ -299,7 +286,7 @@ impl<'a> ModalStepper<'a> {
 
     /// Assemble the coupled system of the step's active axles and solve it.
     fn coupled_solve(&mut self) -> bool {
-        let (m, nv) = (self.q.len(), self.z.len());
+        let (m, nv) = (self.q.len(), self.veh.z.len());
         let s = m + nv;
         for i in 0..m {
             self.big[i * s..i * s + m].copy_from_slice(&self.ab[i * m..(i + 1) * m]);
@@ -312,7 +299,7 @@ impl<'a> ModalStepper<'a> {
                 .iter_mut()
                 .for_each(|v| *v = 0.0);
             for j in 0..nv {
-                self.big[(m + i) * s + m + j] = self.av[(i, j)];
+                self.big[(m + i) * s + m + j] = self.veh.av[(i, j)];
             }
         }
         for &a in &self.active {
@@ -339,37 +326,18 @@ impl<'a> ModalStepper<'a> {
             return false;
         }
         self.q.copy_from_slice(&self.sol[..m]);
-        self.z.copy_from_slice(&self.sol[m..]);
+        self.veh.z.copy_from_slice(&self.sol[m..]);
         true
     }
 }
 
 impl Switching for ModalStepper<'_> {
-    fn flight_slot(&mut self) -> &mut Option<Flight> {
-        &mut self.flight
-    }
-
     fn advance(&mut self, step: usize) -> Result<()> {
         self.trial(step)
     }
 
-    fn state(&mut self) -> [&mut [f64]; 6] {
-        [
-            &mut self.q,
-            &mut self.qd,
-            &mut self.qdd,
-            &mut self.z,
-            &mut self.zd,
-            &mut self.zdd,
-        ]
-    }
-
-    fn indicators(&self) -> (&[f64], &[f64]) {
-        (&self.forces, &self.gap)
-    }
-
-    fn vehicle_matrices(&mut self) -> (&mut DMatrix<f64>, &mut DMatrix<f64>) {
-        (&mut self.av, &mut self.av_inv)
+    fn sides(&mut self) -> ([&mut [f64]; 3], &mut VehicleSide) {
+        ([&mut self.q, &mut self.qd, &mut self.qdd], &mut self.veh)
     }
 }
 

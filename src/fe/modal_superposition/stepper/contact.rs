@@ -54,7 +54,7 @@ impl ModalStepper<'_> {
         mo.on_deck = cp.is_some();
         self.motion[a] = (t, mo);
         let Some(c) = cp else {
-            let st = if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+            let st = if self.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
                 airborne_load(&ax, &self.zs)
             } else {
                 step_terms(&ax, &mo, (nm.a0, nm.a1), no_bridge, &self.zs).vehicle
@@ -73,7 +73,7 @@ impl ModalStepper<'_> {
         if let Contact::Rigid { .. } = ax.contact {
             self.modal_row(&c, &c.ddn, a, Row::Dd);
         }
-        if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+        if self.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
             if let Some((dof, q)) = airborne_load(&ax, &self.zs) {
                 self.rhs[m + dof] += q;
             }
@@ -122,7 +122,7 @@ impl ModalStepper<'_> {
             self.loads.push(crate::fe::recovery::PointLoad {
                 element: c.element,
                 n: c.n,
-                force: -self.forces[a],
+                force: -self.veh.forces[a],
             });
         }
     }
@@ -141,18 +141,18 @@ impl ModalStepper<'_> {
                 self.motion[a] = (t, mo);
             }
             let mo = &self.motion[a].1;
-            if self.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+            if self.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
                 let u = [&self.q[..], &self.qd, &self.qdd];
-                self.gap[a] = if self.on[a].is_some() {
+                self.veh.gap[a] = if self.on[a].is_some() {
                     let read = reader(&self.phi_n, &self.phi_d, &self.phi_dd, a, m, u);
-                    compression(&ax, mo, read, &self.z)
+                    compression(&ax, mo, read, &self.veh.z)
                 } else {
-                    compression(&ax, mo, no_bridge, &self.z)
+                    compression(&ax, mo, no_bridge, &self.veh.z)
                 };
-                self.forces[a] = 0.0;
+                self.veh.forces[a] = 0.0;
                 continue;
             }
-            self.forces[a] = if self.on[a].is_some() {
+            self.veh.forces[a] = if self.on[a].is_some() {
                 let read = reader(
                     &self.phi_n,
                     &self.phi_d,
@@ -161,9 +161,9 @@ impl ModalStepper<'_> {
                     m,
                     [&self.q, &self.qd, &self.qdd],
                 );
-                force(&ax, mo, read, &self.z, &self.zd)
+                force(&ax, mo, read, &self.veh.z, &self.veh.zd)
             } else {
-                force(&ax, mo, no_bridge, &self.z, &self.zd)
+                force(&ax, mo, no_bridge, &self.veh.z, &self.veh.zd)
             };
         }
     }
