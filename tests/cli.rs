@@ -882,7 +882,7 @@ fn a_sweep_includes_its_last_speed_and_warns_about_ignored_modes() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// `converge` runs its time-step study by default (the README shows one) and names the probe
+/// `converge` runs its time-step study by default (docs/commands.md shows one) and names the probe
 /// its history is taken at.
 #[test]
 fn converge_runs_a_time_step_study_by_default() {

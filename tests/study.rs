@@ -344,11 +344,11 @@ fn the_example_and_the_readme_studies_parse() {
     let ex = vbi::study::Study::load(&root.join("examples/seed_roads.toml")).unwrap();
     assert_eq!(ex.tasks(), 9 * 1000);
     assert_eq!(ex.speed_column(), Some("run_speed_kmh"));
-    // the README's study block, read as if it lay beside the example's base case
-    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    // the docs' study block (docs/studies.md), read as if it lay beside the example's base case
+    let readme = std::fs::read_to_string(root.join("docs/studies.md")).unwrap();
     let start = readme
         .find("```toml\n[study]")
-        .expect("the README's study example")
+        .expect("the docs' study example")
         + 8;
     let text = &readme[start..start + readme[start..].find("```").unwrap()];
     let s = vbi::study::Study::parse(text, &root.join("examples/readme.toml")).unwrap();

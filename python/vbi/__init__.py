@@ -126,7 +126,7 @@ class Result:
             ``max_/min_moment_n_m``, ``max_/min_shear_n`` each with its ``t_…_s``.
         summary: the ``summary.json`` document as a dict: ``y_maxmax_m``, ``x_maxmax_m``,
             ``t_maxmax_s``, ``m_maxmax_n_m``, …, ``daf_deflection``, ``daf_moment``,
-            ``contact_loss``, ``probes`` (see the README).
+            ``contact_loss``, ``probes`` (docs/outputs.md).
         warnings: the remarks also issued as :class:`VbiWarning`.
     """
 
