@@ -87,10 +87,32 @@ fn same_summary(what: &str, recorded: &str, dir: &Path) {
 
 #[test]
 fn validate_prints_the_recorded_numbers() {
+    // run where a `validation/report.md` already exists, as in a fresh checkout (issue 29):
+    // the default report goes to out/validate/report.md and the file there is left alone
     let d = scratch("golden", "validate");
-    let report = d.join("report.md");
-    let (code, out, err) = vbi(&["validate", "--out", report.to_str().unwrap()]);
+    std::fs::create_dir_all(d.join("validation")).unwrap();
+    std::fs::write(d.join("validation/report.md"), "the user's own\n").unwrap();
+    let suite = Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/suite");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(["validate", "--suite", suite.to_str().unwrap()])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    let (code, out, err) = (
+        run.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&run.stdout).into_owned(),
+        String::from_utf8_lossy(&run.stderr).into_owned(),
+    );
     assert_eq!(code, 0, "{err}");
+    let report = std::fs::read_to_string(d.join("out/validate/report.md")).unwrap();
+    assert!(
+        report.contains("| moving-force-fryba | deflection_history |"),
+        "{report}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("validation/report.md")).unwrap(),
+        "the user's own\n"
+    );
     let recorded = golden("validate.txt");
     let (old, new): (Vec<&str>, Vec<&str>) = (recorded.lines().collect(), out.lines().collect());
     // the recorded rows come first, digit for digit; cases added to the suite since (sorted

@@ -9,8 +9,9 @@ pub struct Args {
     /// the suite built into vbi
     #[arg(long)]
     suite: Option<PathBuf>,
-    /// Markdown report
-    #[arg(long, default_value = "validation/report.md")]
+    /// Markdown report (the recorded one is validation/report.md: regenerate it with
+    /// `--out validation/report.md --force`)
+    #[arg(long, default_value = "out/validate/report.md")]
     out: PathBuf,
     /// replace an existing report
     #[arg(long)]
