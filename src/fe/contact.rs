@@ -20,6 +20,17 @@ pub struct ContactPoint {
 }
 
 impl ContactPoint {
+    /// The point load on the bridge of a contact force `compressive` (N, compressive
+    /// positive, as the steppers keep it): upward positive, through N at the point.
+    #[inline]
+    pub fn load(&self, compressive: f64) -> crate::fe::recovery::PointLoad {
+        crate::fe::recovery::PointLoad {
+            element: self.element,
+            n: self.n,
+            force: -compressive,
+        }
+    }
+
     /// The point at `x`, or `None` off the bridge (the seed's D = 0 stages, eq. 21).
     pub fn at(mesh: &Mesh, dofs: &DofMap, x: f64) -> Option<ContactPoint> {
         let loc = mesh.locate(x)?;

@@ -115,11 +115,7 @@ impl<'a> Stepper<'a> {
         initial_acceleration(mesh, sys, vehicle, |a| x_start[a], &mut s.ydd)?;
         for (a, &x) in x_start.iter().enumerate() {
             if let Some(c) = ContactPoint::at(mesh, &sys.dofs, x) {
-                s.loads.push(PointLoad {
-                    element: c.element,
-                    n: c.n,
-                    force: -s.veh.forces[a],
-                });
+                s.loads.push(c.load(s.veh.forces[a]));
             }
         }
         Ok(s)
@@ -396,11 +392,7 @@ impl<'a> Stepper<'a> {
         self.loads.clear();
         for (a, c) in self.terms.on.iter().enumerate() {
             if let Some(c) = c {
-                self.loads.push(PointLoad {
-                    element: c.element,
-                    n: c.n,
-                    force: -self.veh.forces[a],
-                });
+                self.loads.push(c.load(self.veh.forces[a]));
             }
         }
     }

@@ -138,11 +138,7 @@ impl<'a> ModalStepper<'a> {
         for a in 0..na {
             let x = s.axle_x(0.0, a);
             if let Some(c) = ContactPoint::at(basis.mesh, &basis.sys.dofs, x) {
-                s.loads.push(PointLoad {
-                    element: c.element,
-                    n: c.n,
-                    force: -s.veh.forces[a],
-                });
+                s.loads.push(c.load(s.veh.forces[a]));
             }
         }
         Ok(s)

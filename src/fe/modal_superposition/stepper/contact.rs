@@ -119,11 +119,7 @@ impl ModalStepper<'_> {
             let c = self.on[a]
                 .as_ref()
                 .expect("the deck's axles have contact points");
-            self.loads.push(crate::fe::recovery::PointLoad {
-                element: c.element,
-                n: c.n,
-                force: -self.veh.forces[a],
-            });
+            self.loads.push(c.load(self.veh.forces[a]));
         }
     }
 
