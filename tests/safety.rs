@@ -5,8 +5,11 @@
 use std::io::Read;
 use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
+
+mod timed_run;
+use timed_run::finish;
 
 const VBI: &str = env!("CARGO_BIN_EXE_vbi");
 
@@ -32,48 +35,6 @@ fn vbi_in(dir: Option<&Path>, args: &[&str]) -> (i32, String, String) {
     let child = c.spawn().unwrap();
     let (code, out, err) = finish(child, HANG_GUARD);
     (code, out, err)
-}
-
-/// Wait for `child` at most `limit`; read its piped output. Exit code -1: killed by a signal
-/// or by the time limit.
-fn finish(mut child: Child, limit: Duration) -> (i32, String, String) {
-    let read = |r: Option<Box<dyn Read + Send>>| {
-        std::thread::spawn(move || {
-            let mut s = String::new();
-            if let Some(mut r) = r {
-                let mut b = Vec::new();
-                let _ = r.read_to_end(&mut b);
-                s = String::from_utf8_lossy(&b).into_owned();
-            }
-            s
-        })
-    };
-    let out = read(
-        child
-            .stdout
-            .take()
-            .map(|r| Box::new(r) as Box<dyn Read + Send>),
-    );
-    let err = read(
-        child
-            .stderr
-            .take()
-            .map(|r| Box::new(r) as Box<dyn Read + Send>),
-    );
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break Some(s);
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    let code = status.and_then(|s| s.code()).unwrap_or(-1);
-    (code, out.join().unwrap(), err.join().unwrap())
 }
 
 fn scratch(name: &str) -> PathBuf {

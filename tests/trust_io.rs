@@ -3,41 +3,14 @@
 //! messages. Every test works in its own temporary directory; no real device node is used
 //! (a FIFO, a sparse file or a read-only descriptor stands in for one).
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+mod timed_run;
+use timed_run::finish;
 
 const VBI: &str = env!("CARGO_BIN_EXE_vbi");
-
-/// Wait for `child` at most `limit` (then kill it: exit code -1); its piped output.
-fn finish(mut child: Child, limit: Duration) -> (i32, String, String) {
-    let take = |r: Option<Box<dyn Read + Send>>| {
-        std::thread::spawn(move || {
-            let mut b = Vec::new();
-            if let Some(mut r) = r {
-                let _ = r.read_to_end(&mut b);
-            }
-            String::from_utf8_lossy(&b).into_owned()
-        })
-    };
-    let out = take(child.stdout.take().map(|r| Box::new(r) as _));
-    let err = take(child.stderr.take().map(|r| Box::new(r) as _));
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break Some(s);
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    let code = status.and_then(|s| s.code()).unwrap_or(-1);
-    (code, out.join().unwrap(), err.join().unwrap())
-}
 
 /// Run vbi in `dir` with `stdout` and `stderr`, killed after `limit`.
 fn run_with(

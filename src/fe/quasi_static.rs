@@ -15,7 +15,7 @@ use crate::error::Result;
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::element::Element;
 use crate::fe::recovery::{PointLoad, Recovery};
-use crate::fe::statics::{deflection_at, moment_at, StaticSolver};
+use crate::fe::statics::{deflection_at, moment_at, unit_solutions, StaticSolver};
 use crate::model::mesh::Mesh;
 use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
@@ -73,19 +73,15 @@ impl InfluenceLines {
     /// a mesh too fine for double precision).
     pub fn new(mesh: &Mesh, sys: &BridgeSystem, points: &[f64]) -> Result<InfluenceLines> {
         let (n, nn, w) = (sys.size(), mesh.nodes.len(), width(mesh, points));
-        let mut solver = StaticSolver::new(mesh, sys)?;
         let mut recovery = Recovery::new(mesh, sys);
         let (mut moment, mut shear) = (vec![0.0; nn], vec![0.0; nn]);
         let mut table = vec![0.0; n * w];
-        let mut f = vec![0.0; n];
-        let mut u = vec![0.0; n + 1];
-        for (j, row) in table.chunks_exact_mut(w.max(1)).enumerate().take(n) {
-            f[j] = 1.0;
-            solver.solve(&f, &mut u[..n])?;
-            f[j] = 0.0;
+        unit_solutions(mesh, sys, |j, u| {
+            let row = &mut table[j * w..(j + 1) * w];
             let scratch = (&mut moment[..], &mut shear[..]);
-            read(mesh, sys, &mut recovery, points, &u, &[], scratch, row);
-        }
+            read(mesh, sys, &mut recovery, points, u, &[], scratch, row);
+            Ok(())
+        })?;
         Ok(InfluenceLines {
             points: points.to_vec(),
             width: w,

@@ -174,6 +174,27 @@ impl<'a> StaticSolver<'a> {
     }
 }
 
+/// K⁻¹eⱼ for every free DOF j in turn, one refined solve each (`StaticSolver`), handed to
+/// `each` padded with the zero slot of the constrained DOFs: the unit solutions that influence
+/// lines (`quasi_static.rs`) and fe-modal's residual table are read from.
+pub fn unit_solutions(
+    mesh: &Mesh,
+    sys: &BridgeSystem,
+    mut each: impl FnMut(usize, &mut [f64]) -> Result<()>,
+) -> Result<()> {
+    let n = sys.size();
+    let mut solver = StaticSolver::new(mesh, sys)?;
+    let (mut f, mut u) = (vec![0.0; n], vec![0.0; n + 1]);
+    for j in 0..n {
+        f[j] = 1.0;
+        solver.solve(&f, &mut u[..n])?;
+        f[j] = 0.0;
+        u[n] = 0.0;
+        each(j, &mut u)?;
+    }
+    Ok(())
+}
+
 /// Refinement gives up after this many corrections (at the accepted contraction 0.2, 1e-16
 /// needs 23).
 const MAX_ITERATIONS: usize = 40;

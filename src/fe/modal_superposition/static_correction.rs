@@ -93,16 +93,11 @@ impl<'a> StaticCorrection<'a> {
         }
         let n = sys.size();
         let fits = n.saturating_mul(3 * points.len()) <= max_floats && n <= steps;
-        let kept = basis.residual.get().filter(|t| t.xs == xs).cloned();
-        let way = match kept {
+        let table = basis.residual.get_or_build(xs, fits, || {
+            ResidualTable::new(mesh, sys, &basis.phi, &basis.omega2, &points, xs)
+        })?;
+        let way = match table {
             Some(t) => Way::Table(t),
-            None if fits => {
-                let t = ResidualTable::new(mesh, sys, &basis.phi, &basis.omega2, &points, xs)?;
-                let t = Arc::new(t);
-                // the first run keeps it for the others; a run with other points builds its own
-                let _ = basis.residual.set(t.clone());
-                Way::Table(t)
-            }
             None => Way::Solve(Box::new(PerStep {
                 solver: StaticSolver::new(mesh, sys)?,
                 phi: &basis.phi,
