@@ -45,24 +45,8 @@ pub fn sweep_csv(res: &TrainSweepResult) -> Vec<u8> {
     header.extend(cols.iter().map(|c| c.name().to_string()));
     let rows = res.curves.iter().flat_map(move |c| {
         c.points.iter().map(move |p| {
-            let (d, m, a) = (p.maxima.deflection, p.maxima.moment, p.acceleration);
-            let values = [
-                d.value,
-                d.x,
-                d.t,
-                m.value,
-                m.x,
-                m.t,
-                p.maxima.sagging.value,
-                p.maxima.hogging.value,
-                a.value,
-                a.x,
-                a.t,
-                p.daf.0,
-                p.daf.1,
-            ];
             let mut row = vec![c.name().to_string(), format!("{}", p.speed_kmh)];
-            row.extend(cols.iter().zip(values).map(|(&k, v)| q(k, v)));
+            row.extend(cols.iter().map(|&k| cell(k.spec().format, p.values.get(k))));
             row
         })
     });

@@ -117,8 +117,9 @@ pub struct TrainPoint {
     pub speed_kmh: f64,
     pub maxima: Maxima,
     pub acceleration: AccelerationPeak,
-    /// dynamic over quasi-static maxima (deflection, moment)
-    pub daf: (f64, f64),
+    /// the run's quantities as every file reports them (`results::schema`), the DAFs over
+    /// the train's quasi-static maxima
+    pub values: crate::results::schema::RunValues,
 }
 
 /// One train's curve over the speed grid.
@@ -306,7 +307,7 @@ pub fn train_sweep(
                 speed_kmh: v,
                 maxima: m,
                 acceleration: AccelerationPeak::of(&r),
-                daf: (m.deflection.value / q.0, m.moment.value / q.1),
+                values: crate::results::schema::RunValues::of(&r, Some(q)),
             };
             Ok((point, r.acceleration_filter))
         })
