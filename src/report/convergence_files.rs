@@ -1,6 +1,7 @@
 //! The files of `vbi converge`: mesh.csv, dt.csv and the log-log convergence plots.
 
 use crate::error::Result;
+use crate::report::number_format as nf;
 use crate::report::output::csv_bytes;
 use crate::report::plot::{LinePlot, Series};
 use crate::studies::convergence::{DtQuantities, DtRow, MeshQuantity, MeshRow};
@@ -24,7 +25,7 @@ pub fn mesh_csv(rows: &[MeshRow], quantities: &[MeshQuantity]) -> Vec<u8> {
         let mut row = vec![r.elements_per_span.to_string(), r.dofs.to_string()];
         for q in quantities {
             row.push(format!("{:.12e}", q.values[i]));
-            row.push(format!("{:.6e}", q.errors[i]));
+            row.push(nf::c_sci(q.errors[i], 6));
             row.push(order_cell(q.orders[i]));
         }
         row
@@ -47,7 +48,7 @@ pub fn dt_csv(rows: &[DtRow], q: &DtQuantities) -> Vec<u8> {
             format!("{}", r.dt),
             format!("{:.12e}", q.y_maxmax[i]),
             order_cell(q.y_orders[i]),
-            format!("{:.6e}", q.history_errors[i]),
+            nf::c_sci(q.history_errors[i], 6),
             order_cell(q.history_orders[i]),
         ]
     });

@@ -4,6 +4,7 @@
 
 use crate::error::{Result, VbiError};
 use crate::input::read::read_input;
+use crate::report::number_format as nf;
 use crate::report::plot::{drawable_range, LinePlot, Series};
 use crate::report::plot_limits::{LimitPlot, Marker, MarkerKind};
 use crate::report::plot_waterfall::{SupportMark, Waterfall};
@@ -165,7 +166,7 @@ impl Figure {
                 self.series.iter().flat_map(|(l, x, y)| {
                     x.iter()
                         .zip(y)
-                        .map(move |(a, b)| vec![l.clone(), format!("{a:.9e}"), format!("{b:.9e}")])
+                        .map(move |(a, b)| vec![l.clone(), nf::c_sci(*a, 9), nf::c_sci(*b, 9)])
                 }),
             ),
             Some((x, times, values)) => {
@@ -175,7 +176,7 @@ impl Figure {
                     &header,
                     times.iter().zip(values).map(|(t, row)| {
                         std::iter::once(format!("{t:.6}"))
-                            .chain(row.iter().map(|v| format!("{v:.9e}")))
+                            .chain(row.iter().map(|v| nf::c_sci(*v, 9)))
                             .collect()
                     }),
                 )

@@ -1,5 +1,7 @@
-//! Fixed-precision float formatting into a byte buffer, digit for digit what `format!("{v:.6}")`
-//! and `format!("{v:.9e}")` print, without a `String` per value.
+//! Fixed-precision float formatting into a byte buffer without a `String` per value:
+//! `fixed6` prints digit for digit what `format!("{v:.6}")` prints; `sci9` prints C's `%.9e`
+//! (`1.551278627e-02`, `3.627898218e+00`: a signed exponent of at least two digits, the form
+//! spreadsheets, numpy and MATLAB write), with the digits of `format!("{v:.9e}")`.
 //!
 //! The fast path scales |v| by a power of ten that is exact in binary (10ᵏ, k ≤ 22), so the
 //! scaled value carries one rounding (relative error ≤ 2⁻⁵³), and rounds it to an integer. That
@@ -15,30 +17,14 @@ const POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
-/// "00" … "99": two decimal digits a division.
-const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
-2021222324252627282930313233343536373839\
-4041424344454647484950515253545556575859\
-6061626364656667686970717273747576777879\
-8081828384858687888990919293949596979899";
-
 /// The digits of integer `m` into `out`, `width` of them with leading zeros.
 fn digits(out: &mut Vec<u8>, mut m: u64, width: usize) {
     let mut buf = [b'0'; 20];
     let mut i = buf.len();
-    while m >= 100 {
-        let r = (m % 100) as usize * 2;
-        m /= 100;
-        i -= 2;
-        buf[i..i + 2].copy_from_slice(&PAIRS[r..r + 2]);
-    }
-    if m >= 10 {
-        let r = m as usize * 2;
-        i -= 2;
-        buf[i..i + 2].copy_from_slice(&PAIRS[r..r + 2]);
-    } else if m > 0 {
+    while m > 0 {
         i -= 1;
-        buf[i] = b'0' + m as u8;
+        buf[i] = b'0' + (m % 10) as u8;
+        m /= 10;
     }
     // the leading zeros are already in `buf`
     i = i.min(buf.len() - width);
@@ -101,32 +87,45 @@ pub fn fixed6(out: &mut Vec<u8>, v: f64) {
     let _ = write!(out, "{v:.6}");
 }
 
-/// `{v:.9e}`: ten significant digits, `d.ddddddddde<exponent>`.
+/// `%.9e`: ten significant digits, `d.ddddddddde±XX`.
 pub fn sci9(out: &mut Vec<u8>, v: f64) {
     let a = v.abs();
-    if a == 0.0 {
-        out.extend_from_slice(if v.is_sign_negative() {
-            b"-0.000000000e0"
-        } else {
-            b"0.000000000e0"
-        });
-        return;
+    if v.is_sign_negative() && !v.is_nan() {
+        out.push(b'-');
     }
-    if let Some((m, e)) = sci9_digits(a) {
-        if v.is_sign_negative() {
-            out.push(b'-');
-        }
-        digits(out, m / 1_000_000_000, 1);
-        out.push(b'.');
-        digits(out, m % 1_000_000_000, 9);
-        out.push(b'e');
-        if e < 0 {
-            out.push(b'-');
-        }
-        digits(out, e.unsigned_abs() as u64, 1);
+    let (m, e) = if a == 0.0 {
+        (0, 0)
+    } else if let Some(me) = sci9_digits(a) {
+        me
+    } else if a.is_finite() {
+        // the standard library's exact digits, `d.ddddddddde<exponent>`
+        let s = format!("{a:.9e}");
+        let (mant, exp) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = mant.replace('.', "").parse().unwrap_or(0);
+        (m, exp.parse().unwrap_or(0))
+    } else {
+        let _ = write!(out, "{a}");
         return;
+    };
+    digits(out, m / 1_000_000_000, 1);
+    out.push(b'.');
+    digits(out, m % 1_000_000_000, 9);
+    out.push(b'e');
+    out.push(if e < 0 { b'-' } else { b'+' });
+    digits(out, e.unsigned_abs() as u64, 2);
+}
+
+/// C's `%.<prec>e` as a `String` (`1.234568e-03`), for the small tables written cell by cell.
+pub fn c_sci(v: f64, prec: usize) -> String {
+    let s = format!("{v:.prec$e}");
+    match s.split_once('e') {
+        Some((mant, exp)) => {
+            let e: i32 = exp.parse().unwrap_or(0);
+            let sign = if e < 0 { '-' } else { '+' };
+            format!("{mant}e{sign}{:02}", e.unsigned_abs())
+        }
+        None => s,
     }
-    let _ = write!(out, "{v:.9e}");
 }
 
 /// The ten digits m ∈ [10⁹, 10¹⁰) and the exponent of finite a > 0, when sure.
@@ -171,12 +170,27 @@ fn sci9_digits(a: f64) -> Option<(u64, i32)> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn writes_what_c_writes() {
+        for (v, c) in [
+            (3.627898218, "3.627898218e+00"),
+            (0.01551278627, "1.551278627e-02"),
+            (-631249.4175, "-6.312494175e+05"),
+            (0.0, "0.000000000e+00"),
+            (1e-300, "1.000000000e-300"),
+        ] {
+            let mut b = Vec::new();
+            sci9(&mut b, v);
+            assert_eq!(String::from_utf8(b).unwrap(), c);
+        }
+    }
+
     fn check(v: f64) {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         fixed6(&mut a, v);
         sci9(&mut b, v);
         assert_eq!(String::from_utf8(a).unwrap(), format!("{v:.6}"), "{v:e}");
-        assert_eq!(String::from_utf8(b).unwrap(), format!("{v:.9e}"), "{v:e}");
+        assert_eq!(String::from_utf8(b).unwrap(), c_sci(v, 9), "{v:e}");
     }
 
     /// The standard library's digits for edge cases and a million values spread over the
