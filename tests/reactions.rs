@@ -4,6 +4,8 @@
 //! dx at every step of a half-car crossing is `fe::reactions`'s unit test, which reads the
 //! stepper's state.)
 
+mod common;
+
 use vbi::{Case, CaseSource, Method, ModalDamping, ModeSelection, RunResult, Scenario};
 
 /// The moving force, N (downward).
@@ -167,4 +169,200 @@ fn fe_modal_reactions_follow_direct_fe() {
     // the seed's modal method reports none
     let m = vbi::run(&sc, Method::Modal { modes: 16 }).unwrap();
     assert!(m.deck.reactions.x.is_empty());
+}
+
+mod files {
+    //! Each support's reactions in the sweep's and the train sweep's files (issue 28 item 5).
+
+    use super::{common, two_span, L, P};
+
+    /// The two-span case of `scenario`, as a file.
+    fn case(dir: &std::path::Path) -> std::path::PathBuf {
+        let text = format!(
+            "[bridge]\nspans = [20.0, 20.0]\nsupports = [\"pinned\", \"pinned\", \"pinned\"]\n\
+             E = 3.0e10\nI = 0.27\nmass_per_length = 5000.0\ndamping_per_length = 3000.0\n\
+             elements_per_span = 20\n[vehicle]\nmodel = \"moving-force\"\nloads = [{P}]\n\
+             [road]\nprofile = \"smooth\"\n[run]\nspeed_kmh = 36.0\ndt = 0.01\nafter_exit = 0.0\n\
+             acceleration_cutoff_hz = \"none\"\n"
+        );
+        let path = dir.join("two_span.toml");
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    fn table(path: &std::path::Path) -> Vec<std::collections::HashMap<String, String>> {
+        let mut rd = csv::Reader::from_path(path).unwrap();
+        let names: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+        rd.records()
+            .map(|r| {
+                let r = r.unwrap();
+                names
+                    .iter()
+                    .cloned()
+                    .zip(r.iter().map(String::from))
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn num(row: &std::collections::HashMap<String, String>, k: &str) -> f64 {
+        row.get(k)
+            .unwrap_or_else(|| panic!("no column {k}"))
+            .parse()
+            .unwrap()
+    }
+
+    /// The influence lines' extremes of the two-span beam (`two_span`): each end support
+    /// carries P with the force on it and is pulled down by P/(6√3) with the force at L/√3
+    /// into the far span; the middle one carries P with the force on it and nothing with the
+    /// force at an end.
+    fn closed_form() -> [(f64, f64); 3] {
+        let pull = -P / (6.0 * 3f64.sqrt());
+        assert!((two_span(L / 3f64.sqrt())[2] - pull).abs() < 1e-9 * P);
+        [(P, pull), (P, 0.0), (P, pull)]
+    }
+
+    #[test]
+    fn a_sweep_reports_each_support_as_simulate_does_and_the_quasi_static_extremes() {
+        let d = common::scratch("reactions", "sweep");
+        std::fs::create_dir_all(&d).unwrap();
+        let case = case(&d);
+        let out = d.join("sweep");
+        let (code, _, err) = common::vbi(&[
+            "sweep",
+            case.to_str().unwrap(),
+            "--from",
+            "30",
+            "--to",
+            "40",
+            "--step",
+            "10",
+            "--no-plots",
+            "--force",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let rows = table(&out.join("sweep.csv"));
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        // the quasi-static extremes: the influence lines' (sampled every 0.1 m: the flat
+        // extremum of the end supports' pull is within 3e-5 of it)
+        let list = summary["reactions"].as_array().unwrap();
+        assert_eq!(list.len(), 3);
+        for (i, (hi, lo)) in closed_form().iter().enumerate() {
+            let s = &list[i];
+            assert_eq!(s["support"], i + 1);
+            let (smax, smin) = (
+                s["static_max_n"].as_f64().unwrap(),
+                s["static_min_n"].as_f64().unwrap(),
+            );
+            assert!((smax - hi).abs() < 1e-6 * P, "support {}: {smax}", i + 1);
+            assert!((smin - lo).abs() < 5e-5 * P, "support {}: {smin}", i + 1);
+        }
+        // each row's support columns are simulate's numbers at that speed, and the overall
+        // extremes are theirs
+        for row in &rows {
+            let v = row["speed_kmh"].clone();
+            let sim = d.join(format!("sim_{v}"));
+            let (code, _, err) = common::vbi(&[
+                "simulate",
+                case.to_str().unwrap(),
+                "--speed",
+                &v,
+                "--no-plots",
+                "--force",
+                "--out",
+                sim.to_str().unwrap(),
+            ]);
+            assert_eq!(code, 0, "{err}");
+            let s: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(sim.join("summary.json")).unwrap()).unwrap();
+            let mut hi = f64::NEG_INFINITY;
+            let mut lo = f64::INFINITY;
+            for i in 1..=3 {
+                for end in ["max", "min"] {
+                    let k = format!("reaction_{i}_{end}_n");
+                    let (got, want) = (num(row, &k), s[&k].as_f64().unwrap());
+                    assert!(
+                        (got - want).abs() <= 1e-9 * want.abs(),
+                        "{v} km/h {k}: {got} {want}"
+                    );
+                }
+                hi = hi.max(num(row, &format!("reaction_{i}_max_n")));
+                lo = lo.min(num(row, &format!("reaction_{i}_min_n")));
+            }
+            assert_eq!(num(row, "reaction_max_n"), hi);
+            assert_eq!(num(row, "reaction_min_n"), lo);
+        }
+    }
+
+    #[test]
+    fn a_train_sweep_reports_each_support_in_its_rows_envelope_and_summary() {
+        let d = common::scratch("reactions", "train");
+        std::fs::create_dir_all(&d).unwrap();
+        let case = case(&d);
+        // a one-axle "train" of the same force: its quasi-static extremes are the influence
+        // lines' of `closed_form`
+        let train = d.join("one_axle.csv");
+        std::fs::write(
+            &train,
+            format!("# name = one-axle\n# coach_length_m = 20.0\nx_m,load_n\n0.0,{P}\n"),
+        )
+        .unwrap();
+        let out = d.join("train");
+        let (code, _, err) = common::vbi(&[
+            "sweep",
+            case.to_str().unwrap(),
+            "--train",
+            train.to_str().unwrap(),
+            "--from",
+            "30",
+            "--to",
+            "40",
+            "--step",
+            "10",
+            "--no-plots",
+            "--force",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let rows = table(&out.join("sweep.csv"));
+        let envelope = table(&out.join("envelope.csv"));
+        assert_eq!(rows.len(), 2);
+        for (row, env) in rows.iter().zip(&envelope) {
+            for (i, (hi, lo)) in closed_form().iter().enumerate() {
+                let i = i + 1;
+                let smax = num(row, &format!("static_reaction_{i}_max_n"));
+                let smin = num(row, &format!("static_reaction_{i}_min_n"));
+                assert!((smax - hi).abs() < 1e-6 * P, "support {i}: {smax}");
+                assert!((smin - lo).abs() < 5e-5 * P, "support {i}: {smin}");
+                // one train: the envelope is its row
+                for end in ["max", "min"] {
+                    let k = format!("reaction_{i}_{end}_n");
+                    assert_eq!(row[&k], env[&k], "{k}");
+                }
+                // the dynamic extremes bracket the static ones loosely (a slow crossing)
+                let (dmax, dmin) = (
+                    num(row, &format!("reaction_{i}_max_n")),
+                    num(row, &format!("reaction_{i}_min_n")),
+                );
+                assert!(dmax > 0.5 * hi && dmin < dmax, "support {i}: {dmax} {dmin}");
+            }
+        }
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        let supports = summary["reactions"]["supports"].as_array().unwrap();
+        assert_eq!(supports.len(), 3);
+        let middle = &supports[1];
+        assert_eq!(middle["x_m"], 20.0);
+        let best = rows
+            .iter()
+            .map(|r| num(r, "reaction_2_max_n"))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let got = middle["max"]["value_n"].as_f64().unwrap();
+        assert!((got - best).abs() <= 1e-9 * best, "{got} {best}");
+        assert_eq!(middle["max"]["train"], "one-axle");
+    }
 }

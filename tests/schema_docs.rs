@@ -7,7 +7,9 @@ mod common;
 use common::{scratch, vbi};
 use std::collections::BTreeMap;
 use std::path::Path;
-use vbi::schema::{Format, A_W, Q, REACTION_MAX, REACTION_MIN};
+use vbi::schema::{
+    Format, A_W, Q, REACTION_MAX, REACTION_MIN, STATIC_REACTION_MAX, STATIC_REACTION_MIN,
+};
 
 fn docs() -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/outputs.md")).unwrap()
@@ -31,7 +33,13 @@ fn the_docs_table_is_the_schema() {
         );
         rows += 1;
     }
-    for t in [A_W, REACTION_MAX, REACTION_MIN] {
+    for t in [
+        A_W,
+        REACTION_MAX,
+        REACTION_MIN,
+        STATIC_REACTION_MAX,
+        STATIC_REACTION_MIN,
+    ] {
         assert!(
             d.lines().any(|l| l == row(t.name, t.unit, t.definition)),
             "{}",
@@ -45,7 +53,7 @@ fn the_docs_table_is_the_schema() {
         .skip(2)
         .take_while(|l| l.starts_with('|'))
         .collect();
-    assert_eq!(table.len(), rows + 3, "{table:#?}");
+    assert_eq!(table.len(), rows + 5, "{table:#?}");
 }
 
 /// The backticked names of the docs: the literal ones, and the templates (with `<…>`).
@@ -212,7 +220,13 @@ fn cell(format: Format, v: f64) -> String {
     match format {
         Format::Plain => format!("{v}"),
         Format::Fixed6 => format!("{v:.6}"),
-        Format::Sci9 => format!("{v:.9e}"),
+        // C's %.9e: a signed exponent of at least two digits
+        Format::Sci9 => {
+            let s = format!("{v:.9e}");
+            let (mant, exp) = s.split_once('e').unwrap();
+            let e: i32 = exp.parse().unwrap();
+            format!("{mant}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+        }
     }
 }
 

@@ -18,7 +18,7 @@ fn a_sweep_factorises_the_effective_matrix_once() {
     assert!(r.runs > 4, "{} runs", r.runs);
     assert_eq!(vbi::factorisations() - before, 1);
     // and each speed's run equals a run of its own
-    let p = r.points[1];
+    let p = &r.points[1];
     let own = vbi::evaluate(&sc, Method::Fe, p.speed_kmh).unwrap();
     assert_eq!(own.maxima, p.maxima);
 }

@@ -521,7 +521,7 @@ fn a_train_sweep_factorises_once_and_each_point_is_a_run_of_its_own() {
     assert_eq!(vbi::factorisations() - before, 1);
     assert_eq!((r.runs, ticks.into_inner()), (30, 30));
     // A7 (the train with 40 axles) at 200 km/h, run alone with its own prepared bridge
-    let p = r.curves[6].points[1];
+    let p = &r.curves[6].points[1];
     let mut own = train_scenario(&sc, &trains[6]);
     own.params.speed = 200.0 / 3.6;
     let run = vbi::run(&own, vbi::Method::Fe).unwrap();
@@ -800,14 +800,17 @@ fn train_figures_fit_the_data_mark_the_speeds_and_vbi_plot_redraws_them() {
     assert_eq!(limits[0][0], 3.5);
     // 5 m/s2 is inside the data, so drawn too
     assert!(limits.iter().any(|l| l[0] == 5.0) && text.contains("5 m/s², direct fastening"));
-    // deflection and moment axes from 0, fitted
-    for (name, key) in [
-        ("train_deflection_vs_speed", "y_maxmax_m"),
-        ("train_moment_vs_speed", "m_maxmax_n_m"),
+    // deflection and moment axes from 0, fitted, drawn in mm and kN·m (issue 29 item 5)
+    for (name, key, scale, unit) in [
+        ("train_deflection_vs_speed", "y_maxmax_m", 1e3, "(mm)"),
+        ("train_moment_vs_speed", "m_maxmax_n_m", 1e-3, "(kN·m)"),
     ] {
-        let y = entry(name)["y_range"].clone();
+        let e = entry(name);
+        assert_eq!(e["y_scale"].as_f64().unwrap(), scale, "{name}");
+        assert!(e["y_label"].as_str().unwrap().ends_with(unit), "{name}");
+        let y = e["y_range"].clone();
         let (lo, hi) = (y[0].as_f64().unwrap(), y[1].as_f64().unwrap());
-        let top = s[key].as_f64().unwrap();
+        let top = scale * s[key].as_f64().unwrap();
         assert!(
             lo == 0.0 && hi >= top && hi <= 1.3 * top,
             "{name}: {hi} vs {top}"

@@ -357,6 +357,24 @@ pub fn sweep_table(res: &SweepResult) -> Vec<Column<'static>> {
         q(Q::ReactionMax),
         q(Q::ReactionMin),
     ];
+    // each support's own extremes (`reaction_<i>_max_n`, `_min_n`), from 1 along the deck
+    for i in 0..res.supports.len() {
+        let (max, min) = crate::results::schema::reaction_names(i + 1);
+        for (name, pick) in [(max, 0), (min, 1)] {
+            let v = all
+                .iter()
+                .map(|p| {
+                    p.reactions
+                        .get(i)
+                        .map(|r| if pick == 0 { r.0 } else { r.1 })
+                })
+                .collect();
+            cols.push(Column {
+                name,
+                values: Values::Optional(v, Format::Sci9),
+            });
+        }
+    }
     // unilateral contact only: the tyres' total time in the air per speed
     if all.iter().any(|p| p.values.get(Q::AirborneS).is_some()) {
         cols.push(q(Q::AirborneS));
@@ -407,6 +425,7 @@ pub fn sweep_summary(method: &str, res: &SweepResult) -> serde_json::Value {
         summary[q.name()] = serde_json::json!(v);
     }
     crate::report::acceleration_tables::add_to_sweep_summary(&all, &mut summary);
+    summary["reactions"] = crate::report::reaction_tables::sweep_reactions(res, &all);
     summary
 }
 

@@ -176,38 +176,49 @@ struct Spec {
     name: &'static str,
     title: &'static str,
     y_label: &'static str,
+    /// the drawn multiple of the SI value (m → mm, N m → kN·m; `Figure::y_scale`)
+    scale: f64,
     value: fn(&TrainPoint) -> Option<f64>,
 }
+
+/// m → mm and N m → kN·m on the drawings; the data stay SI.
+const MM: f64 = 1e3;
+const KN_M: f64 = 1e-3;
 
 const SPECS: [Spec; 5] = [
     Spec {
         name: ACCELERATION,
         title: "Peak deck acceleration against speed",
         y_label: "peak deck acceleration (m/s²)",
+        scale: 1.0,
         value: |p| Some(p.acceleration.value),
     },
     Spec {
         name: DEFLECTION,
         title: "Peak deflection against speed",
-        y_label: "y_maxmax (m)",
+        y_label: "peak deflection (mm)",
+        scale: MM,
         value: |p| Some(p.maxima.deflection.value),
     },
     Spec {
         name: MOMENT,
         title: "Peak bending moment against speed",
-        y_label: "M_maxmax (N m)",
+        y_label: "peak bending moment (kN·m)",
+        scale: KN_M,
         value: |p| Some(p.maxima.moment.value),
     },
     Spec {
         name: DAF_DEFLECTION,
         title: "Dynamic amplification of deflection against speed",
         y_label: "DAF of deflection (dynamic / quasi-static)",
+        scale: 1.0,
         value: |p| p.values.get(Q::DafDeflection),
     },
     Spec {
         name: DAF_MOMENT,
         title: "Dynamic amplification of bending moment against speed",
         y_label: "DAF of moment (dynamic / quasi-static)",
+        scale: 1.0,
         value: |p| p.values.get(Q::DafMoment),
     },
 ];
@@ -232,12 +243,17 @@ pub fn speed_figures(res: &TrainSweepResult, checks: &Checks) -> Vec<Figure> {
                     let (y, limits) = acceleration_limits(top, checks);
                     (res.acceleration.train, Some(y), limits)
                 }
+                // the range in the drawn unit
                 DEFLECTION => (
                     res.deflection.train,
-                    Some(range_from_zero(top, &[])),
+                    Some(range_from_zero(s.scale * top, &[])),
                     vec![],
                 ),
-                MOMENT => (res.moment.train, Some(range_from_zero(top, &[])), vec![]),
+                MOMENT => (
+                    res.moment.train,
+                    Some(range_from_zero(s.scale * top, &[])),
+                    vec![],
+                ),
                 // a DAF's axis is fitted to its values, which lie about 1
                 DAF_DEFLECTION => (
                     daf_train(Q::DafDeflection, res.deflection.train),
@@ -248,6 +264,7 @@ pub fn speed_figures(res: &TrainSweepResult, checks: &Checks) -> Vec<Figure> {
             };
             let mut f = Figure::line(s.name, s.title, "speed (km/h)", s.y_label, series);
             f.y_range = y;
+            f.y_scale = s.scale;
             f.limits = limits;
             f.markers = markers(res, checks, train);
             f.bold = (res.curves.len() > 1).then(|| ENVELOPE.to_string());
@@ -274,16 +291,17 @@ pub fn history_figures(
     let acceleration: Lines = (0..runs.runs.len())
         .map(|k| Ok((label(k), times(k), runs.acceleration(&runs.runs[k])?)))
         .collect::<Result<_>>()?;
-    let d = Figure::line(
+    let mut d = Figure::line(
         DEFLECTION_HISTORY,
         &format!(
             "Deflection at x = {} m at the governing speeds",
             runs.x_deflection
         ),
         "time (s)",
-        "deflection (m)",
+        "deflection (mm), upward positive",
         deflection,
     );
+    d.y_scale = MM;
     let top = peak(&acceleration);
     let limit = checks.acceleration.limit_m_s2;
     let reach = HEADROOM * shown_top(top, &[limit]);

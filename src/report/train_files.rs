@@ -4,7 +4,7 @@
 
 use crate::report::output::csv_bytes;
 use crate::report::tables::cell;
-use crate::results::schema::Q;
+use crate::results::schema::{reaction_names, static_reaction_names, Q};
 use crate::studies::train_sweep::{Governing, TrainSweepResult};
 use std::path::{Path, PathBuf};
 
@@ -43,10 +43,30 @@ pub fn sweep_csv(res: &TrainSweepResult) -> Vec<u8> {
     ];
     let mut header: Vec<String> = vec!["train".into(), "speed_kmh".into()];
     header.extend(cols.iter().map(|c| c.name().to_string()));
+    // each support's dynamic and quasi-static extremes, from 1 along the deck
+    let supports = res.supports.len();
+    for i in 1..=supports {
+        let (max, min) = reaction_names(i);
+        let (smax, smin) = static_reaction_names(i);
+        header.extend([max, min, smax, smin]);
+    }
+    let sci = |v: Option<f64>| cell(crate::results::schema::REACTION_MAX.format, v);
     let rows = res.curves.iter().flat_map(move |c| {
         c.points.iter().map(move |p| {
             let mut row = vec![c.name().to_string(), format!("{}", p.speed_kmh)];
             row.extend(cols.iter().map(|&k| cell(k.spec().format, p.values.get(k))));
+            for i in 0..supports {
+                let (d, s) = (p.reactions.get(i), c.static_reactions.get(i));
+                row.extend(
+                    [
+                        d.map(|r| r.0),
+                        d.map(|r| r.1),
+                        s.map(|r| r.0),
+                        s.map(|r| r.1),
+                    ]
+                    .map(sci),
+                );
+            }
             row
         })
     });
@@ -69,6 +89,12 @@ pub fn envelope_csv(res: &TrainSweepResult) -> Vec<u8> {
     ]
     .map(String::from)
     .to_vec();
+    let mut header = header;
+    let supports = res.supports.len();
+    for i in 1..=supports {
+        let (max, min) = reaction_names(i);
+        header.extend([max, min]);
+    }
     let name = |g: &Governing| res.curves[g.train].name().to_string();
     let rows = res.envelope.iter().enumerate().map(|(j, e)| {
         // the largest support reaction over the trains at this speed (the first train wins a
@@ -92,6 +118,18 @@ pub fn envelope_csv(res: &TrainSweepResult) -> Vec<u8> {
         ];
         row.push(cell(Q::ReactionMax.spec().format, reaction.map(|r| r.0)));
         row.push(reaction.map_or(String::new(), |r| r.1.name().to_string()));
+        // each support's largest and smallest reaction over the trains at this speed
+        for i in 0..supports {
+            let at = |pick: fn(&(f64, f64)) -> f64, larger: bool| {
+                res.curves
+                    .iter()
+                    .filter_map(|c| c.points.get(j)?.reactions.get(i).map(pick))
+                    .reduce(|a, b| if (b > a) == larger { b } else { a })
+            };
+            let f = crate::results::schema::REACTION_MAX.format;
+            row.push(cell(f, at(|r| r.0, true)));
+            row.push(cell(f, at(|r| r.1, false)));
+        }
         row
     });
     csv_bytes(&header, rows)
@@ -319,9 +357,43 @@ fn reactions_json(res: &TrainSweepResult) -> serde_json::Value {
                 })
             })
     };
+    // per support: its extremes over every train and speed, with the train and speed of
+    // each, and the quasi-static extremes over the trains
+    let per_support: Vec<serde_json::Value> = res
+        .supports
+        .iter()
+        .enumerate()
+        .map(|(i, (x, kind))| {
+            let at = |pick: fn(&(f64, f64)) -> f64, larger: bool| {
+                res.curves
+                    .iter()
+                    .flat_map(|c| c.points.iter().map(move |p| (c, p)))
+                    .filter_map(|(c, p)| p.reactions.get(i).map(|r| (pick(r), c, p)))
+                    .reduce(|a, b| if (b.0 > a.0) == larger && b.0 != a.0 { b } else { a })
+                    .map(|(v, c, p)| serde_json::json!({"value_n": v, "train": c.name(), "speed_kmh": p.speed_kmh}))
+            };
+            let statics = |pick: fn(&(f64, f64)) -> f64, larger: bool| {
+                res.curves
+                    .iter()
+                    .filter_map(|c| c.static_reactions.get(i).map(|r| (pick(r), c)))
+                    .reduce(|a, b| if (b.0 > a.0) == larger && b.0 != a.0 { b } else { a })
+                    .map(|(v, c)| serde_json::json!({"value_n": v, "train": c.name()}))
+            };
+            serde_json::json!({
+                "support": i + 1,
+                "x_m": x,
+                "kind": kind.to_string(),
+                "max": at(|r| r.0, true),
+                "min": at(|r| r.1, false),
+                "static_max": statics(|r| r.0, true),
+                "static_min": statics(|r| r.1, false),
+            })
+        })
+        .collect();
     serde_json::json!({
         "max": pick(Q::ReactionMax, true),
         "min": pick(Q::ReactionMin, false),
+        "supports": per_support,
     })
 }
 

@@ -169,6 +169,27 @@ pub fn reaction_names(i: usize) -> (String, String) {
     (format!("reaction_{i}_max_n"), format!("reaction_{i}_min_n"))
 }
 
+pub const STATIC_REACTION_MAX: Quantity = Quantity {
+    name: "static_reaction_<i>_max_n",
+    unit: "N",
+    format: Format::Sci9,
+    definition: "largest vertical reaction of support <i> over the quasi-static crossing (the axles' static loads), upward on the bridge positive",
+};
+pub const STATIC_REACTION_MIN: Quantity = Quantity {
+    name: "static_reaction_<i>_min_n",
+    unit: "N",
+    format: Format::Sci9,
+    definition: "smallest vertical reaction of support <i> over the quasi-static crossing",
+};
+
+/// The names of `STATIC_REACTION_MAX` and `STATIC_REACTION_MIN` at support `i` (from 1).
+pub fn static_reaction_names(i: usize) -> (String, String) {
+    (
+        format!("static_reaction_{i}_max_n"),
+        format!("static_reaction_{i}_min_n"),
+    )
+}
+
 /// The quantities of one crossing (`None`: an empty cell, JSON null).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunValues {

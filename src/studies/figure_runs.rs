@@ -288,6 +288,7 @@ mod tests {
             a_w_driver: None,
             a_w_passenger: None,
             values: Default::default(),
+            reactions: vec![],
         };
         let c = Critical {
             speed_kmh: crit,
@@ -300,6 +301,8 @@ mod tests {
             deflection: c,
             moment: c,
             runs: 2,
+            supports: vec![],
+            static_reactions: vec![],
         }
     }
 

@@ -77,7 +77,7 @@ impl SweepParams {
 }
 
 /// One speed of the sweep.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SweepPoint {
     pub speed_kmh: f64,
     pub maxima: Maxima,
@@ -91,6 +91,19 @@ pub struct SweepPoint {
     pub a_w_passenger: Option<f64>,
     /// the run's quantities as every file reports them (`results::schema`)
     pub values: crate::results::schema::RunValues,
+    /// per reacting support along the deck, the (max, min) of its reaction over the run, N
+    /// (empty: the method reports none)
+    pub reactions: Vec<(f64, f64)>,
+}
+
+/// Per reacting support of `r`, the (max, min) of its reaction over the run, N.
+pub fn support_extremes(r: &RunResult) -> Vec<(f64, f64)> {
+    r.deck
+        .reactions
+        .range
+        .iter()
+        .map(|e| (e.max, e.min))
+        .collect()
 }
 
 /// Which end of the speed range a critical speed sits on.
@@ -128,6 +141,12 @@ pub struct SweepResult {
     pub deflection: Critical,
     pub moment: Critical,
     pub runs: usize,
+    /// the reacting supports along the deck: (deck coordinate, condition)
+    pub supports: Vec<(f64, crate::model::support::Support)>,
+    /// per support, the (max, min) of its reaction over the quasi-static crossing of the
+    /// case's own speed and step, N (the axles' static loads; independent of the speed but
+    /// for the instants sampled)
+    pub static_reactions: Vec<(f64, f64)>,
 }
 
 impl SweepResult {
@@ -137,7 +156,7 @@ impl SweepResult {
             .points
             .iter()
             .chain(&self.refinements)
-            .copied()
+            .cloned()
             .collect();
         all.sort_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh));
         // both refinements may try the same speed (and the grid comes first)
@@ -205,6 +224,7 @@ fn evaluate_on(
         a_w_driver: crate::results::ride::a_w(&rated, &driver),
         a_w_passenger: crate::results::ride::a_w(&rated, &passenger),
         values: sweep_values(&r),
+        reactions: support_extremes(&r),
     };
     Ok((p, keep.map(|_| r)))
 }
@@ -319,8 +339,16 @@ pub fn sweep_keeping(
     params.validate()?;
     // the bridge is assembled and its effective matrix factorised once for every speed
     let sc = &sweep_scenario(sc);
+    // the FE bridge: the fe methods' system, and every method's quasi-static reactions
+    let fe_sys = crate::fe::prepared::assemble(&sc.bridge)?;
+    let statics = crate::fe::quasi_static::traffic_extremes(
+        &sc.bridge.mesh,
+        &fe_sys,
+        &sc.traffic(),
+        &sc.params,
+    )?;
     let sys = match method {
-        Method::Fe | Method::FeModal { .. } => Some(crate::fe::prepared::assemble(&sc.bridge)?),
+        Method::Fe | Method::FeModal { .. } => Some(fe_sys),
         Method::Modal { .. } => None,
     };
     // fe: the factorised bridge; fe-modal: the FE modes, solved once for every speed
@@ -418,6 +446,8 @@ pub fn sweep_keeping(
         refinements,
         deflection,
         moment,
+        supports: crate::fe::reactions::support_list(&sc.bridge.mesh),
+        static_reactions: statics.reactions,
     };
     Ok((res, kept))
 }

@@ -81,7 +81,7 @@ impl AccelerationPeak {
 }
 
 /// One train at one speed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TrainPoint {
     pub speed_kmh: f64,
     pub maxima: Maxima,
@@ -89,6 +89,9 @@ pub struct TrainPoint {
     /// the run's quantities as every file reports them (`results::schema`), the DAFs over
     /// the train's quasi-static maxima
     pub values: crate::results::schema::RunValues,
+    /// per reacting support along the deck, the (max, min) of its reaction, N (empty: the
+    /// method reports none)
+    pub reactions: Vec<(f64, f64)>,
 }
 
 /// One train's curve over the speed grid.
@@ -97,6 +100,8 @@ pub struct TrainCurve {
     pub train: Train,
     /// quasi-static (y, M) maxima of the train's crossing (m, N m)
     pub quasi_static: (f64, f64),
+    /// per support, the (max, min) of its reaction over the quasi-static crossing, N
+    pub static_reactions: Vec<(f64, f64)>,
     pub points: Vec<TrainPoint>,
 }
 
@@ -160,6 +165,8 @@ pub struct TrainSweepResult {
     /// the axles' distribution through the track the trains were given (`on_track`), echoed
     /// in summary.json; `None`: point axles
     pub track: Option<crate::model::vehicle::TrackDistribution>,
+    /// the reacting supports along the deck: (deck coordinate, condition)
+    pub supports: Vec<(f64, crate::model::support::Support)>,
 }
 
 /// The trains with each axle distributed through the track (EN 1991-2 6.4.6.4 (4),
@@ -297,6 +304,7 @@ pub fn train_sweep(
                 acceleration: AccelerationPeak::of(&r),
                 values: crate::results::schema::RunValues::of(&r, Some(q.maxima()))
                     .with_static_reactions(&q.reactions),
+                reactions: crate::studies::sweep::support_extremes(&r),
             };
             Ok((point, r.deck.acceleration_filter))
         })
@@ -308,7 +316,11 @@ pub fn train_sweep(
         .map(|(k, t)| TrainCurve {
             train: t.clone(),
             quasi_static: statics[k].maxima(),
-            points: runs[k * n..(k + 1) * n].iter().map(|r| r.0).collect(),
+            static_reactions: statics[k].reactions.clone(),
+            points: runs[k * n..(k + 1) * n]
+                .iter()
+                .map(|r| r.0.clone())
+                .collect(),
         })
         .collect();
     let envelope = envelope(&curves);
@@ -337,6 +349,7 @@ pub fn train_sweep(
         acceleration_filter: runs[governing_run].1,
         runs: runs.len(),
         track: None,
+        supports: crate::fe::reactions::support_list(&sc.bridge.mesh),
         envelope,
         curves,
     })
