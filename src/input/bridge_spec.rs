@@ -62,6 +62,8 @@ pub struct BridgeSpec {
     pub additional_damping: Option<toml::Value>,
     /// the second frequency of direct FE's Rayleigh fit to the ratio, Hz
     pub damping_fit_hz: Option<f64>,
+    /// `[[bridge.damage]]`: stretches with a fraction of the stiffness (`damage_spec.rs`)
+    pub damage: Option<Vec<crate::input::damage_spec::DamageSpec>>,
 }
 
 impl BridgeSpec {

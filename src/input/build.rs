@@ -54,6 +54,10 @@ pub fn bridge_model(case: &Case) -> Result<BridgeModel> {
             )
         }
     };
+    // damage zones on the deck (a mesh file's is known only now), nodes at their ends
+    crate::input::damage_spec::check(case, Some((mesh.start(), mesh.end())))?;
+    let damage = crate::input::damage_spec::zones(case);
+    let mesh = crate::model::damage::damaged(&mesh, &damage);
     let rayleigh = b.rayleigh.as_ref().map(rayleigh_of);
     if let Some(Rayleigh::Ratio { modes: [i, j], .. }) = rayleigh {
         let dofs = crate::model::dof_map::DofMap::new(&mesh).count;
@@ -84,6 +88,7 @@ pub fn bridge_model(case: &Case) -> Result<BridgeModel> {
         mesh,
         rayleigh,
         damping_ratio,
+        damage,
     })
 }
 

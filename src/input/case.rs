@@ -140,6 +140,7 @@ impl Case {
         case.text = text.to_string();
         let err = |key: &str, m: String| case.error(key, m);
         case.bridge.check(&err)?;
+        crate::input::damage_spec::check(&case, crate::input::damage_spec::uniform_deck(&case))?;
         if let Some(t) = &case.vehicle {
             case.vehicle_model = Some(crate::input::vehicle_spec::from_table(t, &name, text)?);
         }

@@ -6,6 +6,7 @@ pub mod beam_spec;
 pub mod bridge_spec;
 pub mod build;
 pub mod case;
+pub mod damage_spec;
 pub mod damping_spec;
 pub mod diagnostics;
 pub mod history_file;

@@ -266,6 +266,52 @@ impl Mesh {
         })
     }
 
+    /// The mesh with a node at each of `xs` (m, on the mesh; a section change such as a damage
+    /// zone's end), section by section unchanged. A point within 1e-9 h of a node is that node;
+    /// otherwise the element's nearer node moves there when it is within h/4 and free to move
+    /// (not an end, a support, a section change or a point placed before), which keeps the
+    /// element count and every element within [3h/4, 5h/4] of its neighbours' length; else the
+    /// element is split there (a piece shorter than h/4 is then the stretch between the point
+    /// and a node that cannot move, such as a support).
+    pub fn with_nodes_at(&self, xs: &[f64]) -> Mesh {
+        let mut m = self.clone();
+        let mut placed: Vec<f64> = Vec::new();
+        for &x in xs {
+            let Some(loc) = m.locate(x) else { continue };
+            let e = loc.element;
+            let (a, b) = (m.nodes[e], m.nodes[e + 1]);
+            let h = b - a;
+            if (x - a).abs() <= 1e-9 * h || (x - b).abs() <= 1e-9 * h {
+                placed.push(x);
+                continue;
+            }
+            let near = if x - a <= b - x { e } else { e + 1 };
+            let d = (x - m.nodes[near]).abs();
+            let last = m.nodes.len() - 1;
+            let fixed = near == 0
+                || near == last
+                || m.supports.iter().any(|&(n, _)| n == near)
+                || m.sections[near - 1] != m.sections[near]
+                || placed
+                    .iter()
+                    .any(|&p| (p - m.nodes[near]).abs() <= 1e-9 * h);
+            if !fixed && d <= 0.25 * h {
+                m.nodes[near] = x;
+            } else {
+                m.nodes.insert(e + 1, x);
+                let s = m.sections[e];
+                m.sections.insert(e + 1, s);
+                for sup in &mut m.supports {
+                    if sup.0 > e {
+                        sup.0 += 1;
+                    }
+                }
+            }
+            placed.push(x);
+        }
+        m
+    }
+
     /// Whether every element has the same section.
     pub fn is_uniform(&self) -> bool {
         self.sections.iter().all(|s| *s == self.sections[0])
@@ -298,6 +344,23 @@ mod tests {
         assert_eq!(m.nodes[4], 30.0);
         assert_eq!(m.nodes[8], 70.0);
         assert_eq!(m.span_midpoints(), vec![15.0, 50.0]);
+    }
+
+    #[test]
+    fn nodes_are_placed_at_given_points() {
+        let m = Mesh::uniform(&[10.0, 10.0], &[Support::Pinned; 3], sec(), 10);
+        // 3.0 is a node; 4.2 moves node 4 (0.2 <= h/4); 5.5 splits element 5 (h/2 from
+        // both nodes); 10.1 is next to the support, which cannot move: a split
+        let n = m.with_nodes_at(&[3.0, 4.2, 5.5, 10.1]);
+        assert_eq!(n.nodes.len(), m.nodes.len() + 2);
+        for x in [3.0, 4.2, 5.5, 10.1] {
+            assert!(n.nodes.contains(&x), "{x}: {:?}", n.nodes);
+        }
+        assert_eq!(n.nodes[n.supports[1].0], 10.0);
+        assert_eq!(n.nodes[n.supports[2].0], 20.0);
+        assert!(n.nodes.windows(2).all(|w| w[1] - w[0] >= 0.1 - 1e-12));
+        assert_eq!(n.nodes[4], 4.2);
+        assert_eq!(n.sections.len(), n.nodes.len() - 1);
     }
 
     #[test]

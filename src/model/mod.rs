@@ -1,6 +1,7 @@
 //! The physics being simulated, as plain values: mesh and sections, supports, road, vehicles, travel, the scenario. No file is read here.
 
 pub mod contact_kinematics;
+pub mod damage;
 pub mod damping_ratio;
 pub mod direction;
 pub mod dof_map;

@@ -36,6 +36,9 @@ pub struct BridgeModel {
     /// a damping ratio (`bridge.damping_ratio`): Rayleigh damping for direct FE, ζ on every
     /// mode for the modal methods
     pub damping_ratio: Option<crate::model::damping_ratio::DampingRatio>,
+    /// damage zones (`[[bridge.damage]]`), already applied to `mesh`; kept for the echo and
+    /// for the seed's modal method, which refuses them
+    pub damage: Vec<crate::model::damage::DamageZone>,
 }
 
 /// The vehicle's highest natural frequency (Hz) and its period (s), tyres on rigid ground.

@@ -93,6 +93,15 @@ pub fn acceleration_cutoff_hz(sc: &Scenario, sys: &BridgeSystem) -> Result<Optio
 /// every mode, or the Rayleigh coefficients direct FE assembles (in `sys`, required with
 /// `[bridge.rayleigh]`), projected.
 pub fn modal_basis(sc: &Scenario, modes: usize, sys: Option<&BridgeSystem>) -> Result<ModalBasis> {
+    // the assumed modes are those of a uniform span: a stiffness change over a stretch is
+    // beyond them (a zone of factor 1 changes nothing)
+    if crate::model::damage::any_effective(&sc.bridge.damage) {
+        return Err(crate::error::VbiError::usage(msg![
+            "the modal method's assumed modes are those of a uniform span and cannot represent the damage zones ([[bridge.damage]] with a stiffness_factor below 1); use ",
+            Param::Method.is_str("fe"),
+            " (or fe-modal), which assemble the damaged sections"
+        ]));
+    }
     let basis = ModalBasis::for_mesh(&sc.bridge.mesh, modes)?;
     Ok(match (sc.bridge.damping_ratio, sys) {
         (Some(d), _) => basis.with_ratio(d.total()),

@@ -29,6 +29,7 @@ fn fe_frequency(
         mesh: mesh.clone(),
         rayleigh: model.rayleigh,
         damping_ratio: model.damping_ratio,
+        damage: model.damage.clone(),
     };
     let sys = crate::fe::prepared::assemble(&model)?;
     let (_, table) = crate::fe::modes::frequency_table(
