@@ -138,7 +138,17 @@ pub(crate) fn written_order(text: &str) -> Vec<(String, usize)> {
     out
 }
 
-/// Write `value` at the dotted `key` of `t`, creating tables on the way.
+/// A key segment `name` or `name[i]`: the name and the 1-based index into an array of
+/// tables (`bridge.damage[1].stiffness_factor`, as the messages number them).
+fn segment(p: &str) -> (&str, Option<usize>) {
+    match p.split_once('[') {
+        Some((name, rest)) => (name, rest.strip_suffix(']').and_then(|i| i.parse().ok())),
+        None => (p, None),
+    }
+}
+
+/// Write `value` at the dotted `key` of `t`, creating tables on the way (an indexed segment
+/// `name[i]` must name an existing table of an array).
 pub(crate) fn set(
     t: &mut toml::Table,
     key: &str,
@@ -147,13 +157,35 @@ pub(crate) fn set(
     let mut cur = t;
     let parts: Vec<&str> = key.split('.').collect();
     for (i, p) in parts.iter().enumerate() {
+        let (name, index) = segment(p);
         if i + 1 == parts.len() {
             cur.insert(p.to_string(), value);
             return Ok(());
         }
-        let next = cur
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let next = match index {
+            None => cur
+                .entry(name.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new())),
+            Some(k) => {
+                let n = match cur.get(name) {
+                    Some(toml::Value::Array(a)) => a.len(),
+                    _ => 0,
+                };
+                match cur.get_mut(name) {
+                    Some(toml::Value::Array(a)) if (1..=n).contains(&k) => &mut a[k - 1],
+                    _ => return Err(format!(
+                        "`{}` is not in the base case: it has {n} [[{}]] table(s), numbered from 1",
+                        parts[..=i].join("."),
+                        parts[..i]
+                            .iter()
+                            .chain([&name])
+                            .copied()
+                            .collect::<Vec<_>>()
+                            .join(".")
+                    )),
+                }
+            }
+        };
         cur = match next {
             toml::Value::Table(sub) => sub,
             other => {
@@ -168,13 +200,19 @@ pub(crate) fn set(
     Ok(())
 }
 
-/// The value at the dotted `key` of `t`, if present.
+/// The value at the dotted `key` of `t`, if present (`name[i]`: the i-th table, from 1).
 pub(crate) fn get<'a>(t: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
     let (head, rest) = match key.split_once('.') {
         Some((h, r)) => (h, Some(r)),
         None => (key, None),
     };
-    match (t.get(head)?, rest) {
+    let (name, index) = segment(head);
+    let v = match (t.get(name)?, index) {
+        (v, None) => v,
+        (toml::Value::Array(a), Some(k)) => a.get(k.checked_sub(1)?)?,
+        _ => return None,
+    };
+    match (v, rest) {
         (v, None) => Some(v),
         (toml::Value::Table(sub), Some(r)) => get(sub, r),
         _ => None,
@@ -280,7 +318,12 @@ pub(crate) fn parse_varied(
     };
     Ok(Varied {
         key: key.to_string(),
-        column: format!("{}{}", key.replace('.', "_"), unit_suffix(key)),
+        // `bridge.damage[1].stiffness_factor` → `bridge_damage1_stiffness_factor`
+        column: format!(
+            "{}{}",
+            key.replace('.', "_").replace(['[', ']'], ""),
+            unit_suffix(key)
+        ),
         values,
         integer,
     })
