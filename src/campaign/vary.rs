@@ -173,7 +173,8 @@ pub(crate) fn set(
                 };
                 match cur.get_mut(name) {
                     Some(toml::Value::Array(a)) if (1..=n).contains(&k) => &mut a[k - 1],
-                    _ => return Err(format!(
+                    _ => {
+                        return Err(format!(
                         "`{}` is not in the base case: it has {n} [[{}]] table(s), numbered from 1",
                         parts[..=i].join("."),
                         parts[..i]
@@ -182,7 +183,8 @@ pub(crate) fn set(
                             .copied()
                             .collect::<Vec<_>>()
                             .join(".")
-                    )),
+                    ))
+                    }
                 }
             }
         };
