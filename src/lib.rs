@@ -75,7 +75,7 @@ pub use studies::sweep::{
     evaluate, sweep, sweep_keeping, Critical, Keep, KeptRuns, RangeEnd, SweepParams, SweepResult,
 };
 
-pub use fe::{modes, quasi_static, reactions, statics};
+pub use fe::{modes, parked_modes, quasi_static, reactions, statics};
 pub use input::{absolute_paths, diagnostics, mesh_file, track_spec};
 pub use progress::with_hook;
 pub use reference::{analytic, closed_form};
