@@ -301,6 +301,12 @@ fn a_study_over_the_factor_matches_single_runs() {
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap())
                 .unwrap();
+        // the summary echoes the zone
+        assert_eq!(summary["damage"][0]["from_m"], 7.5);
+        assert_eq!(
+            summary["damage"][0]["stiffness_factor"],
+            factor.parse::<f64>().unwrap()
+        );
         let single = summary["y_maxmax_m"].as_f64().unwrap();
         let in_study: f64 = row[cy].parse().unwrap();
         // the study's CSV keeps 10 significant digits

@@ -51,6 +51,7 @@ impl Args {
         let damping = vbi::damping_echo::damping_echo(&sc, method)?;
         let mut files =
             output::run_files(dir.path(), speed_kmh, &res, Some(&extremes), Some(&damping));
+        output::echo_damage(&mut files, &sc.bridge.damage);
         let figs = if self.no_plots {
             vec![]
         } else {

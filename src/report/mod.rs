@@ -2,6 +2,7 @@
 
 pub mod acceleration_tables;
 pub mod convergence_files;
+pub mod damage_json;
 pub mod damping_json;
 pub mod design_report;
 pub mod figure_specs;
