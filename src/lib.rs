@@ -75,7 +75,7 @@ pub use studies::sweep::{
     evaluate, sweep, sweep_keeping, Critical, Keep, KeptRuns, RangeEnd, SweepParams, SweepResult,
 };
 
-pub use fe::{modes, quasi_static, reactions, statics};
+pub use fe::{modes, parked_modes, quasi_static, reactions, statics};
 pub use input::{absolute_paths, diagnostics, mesh_file, track_spec};
 pub use progress::with_hook;
 pub use reference::{analytic, closed_form};
@@ -96,6 +96,7 @@ pub mod plot {
 
 /// Output files written whole or not at all, and output directories swapped in at the end.
 pub mod output {
+    pub use crate::report::damage_json::echo_damage;
     pub use crate::report::output::*;
     pub use crate::report::output_dir::OutputDir;
     pub use crate::report::tables::{run_files, sweep_files};
