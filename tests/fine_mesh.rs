@@ -126,3 +126,62 @@ fn moving_force_on_a_fine_mesh_matches_frybas_series() {
     let plain = crossing(4_000, Some(false));
     assert!(plain > 1e-4, "unrefined: {plain:e}");
 }
+
+/// Conjugate gradients on the exact K (issue 27) give the stationary refinement's solution
+/// where that one converges: 2,000 elements (c ≈ 1.5e-4, stationary chosen) and 5,000
+/// (c ≈ 6e-3, CG chosen), point loads at three places, to 1e-12 of |u|. The choice follows
+/// the measured first-solve error (`statics::STATIONARY_UP_TO`).
+#[test]
+fn conjugate_gradients_equal_the_stationary_refinement_where_it_converges() {
+    for (n, want) in [
+        (2_000, statics::Refinement::Stationary),
+        (5_000, statics::Refinement::Pcg),
+    ] {
+        let (mesh, sys) = bridge(n);
+        let mut s = statics::StaticSolver::new(&mesh, &sys).unwrap();
+        assert_eq!(s.refinement, want, "{n} elements: c = {:e}", s.contraction);
+        for x in [L / 2.0, 0.3 * L, 0.77 * L] {
+            let mut f = vec![0.0; sys.size()];
+            statics::add_point_load(&mesh, &sys, x, -P, &mut f);
+            let (mut a, mut b) = (f.clone(), f.clone());
+            let mut first = f.clone();
+            s.first_solve(&mut first);
+            a.copy_from_slice(&first);
+            b.copy_from_slice(&first);
+            s.refine_stationary(&f, &mut a, 1e-15).unwrap();
+            s.refine_pcg(&f, &mut b, 1e-15).unwrap();
+            let norm = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let d = a
+                .iter()
+                .zip(&b)
+                .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            assert!(d < 1e-12 * norm, "{n} elements, x = {x}: {:e}", d / norm);
+        }
+    }
+}
+
+/// The quasi-static pass at 10,000 elements (a solve per instant: the influence lines are too
+/// big) takes the DAF's denominator from CG solves started from the last two instants. A
+/// single force reaches midspan at a step (50 m / (200 m/s · 1 ms) = 250): its largest
+/// deflection is P L³/48EI and its largest moment P L/4 (any beam text). The solves take
+/// about 4 CG iterations an instant here where the stationary corrections took 8.6.
+#[test]
+fn the_quasi_static_pass_on_10000_elements_is_the_closed_form() {
+    let (mesh, sys) = bridge(10_000);
+    let veh = Vehicle::MovingForce(MovingForce {
+        loads: vec![P],
+        offsets: vec![0.0],
+    })
+    .build(9.81);
+    let p = RunParams {
+        speed: 200.0,
+        dt: 1e-3,
+        ..Default::default()
+    };
+    let (y, m) = vbi::quasi_static::crossing_maxima(&mesh, &sys, &veh, &p).unwrap();
+    let (wy, wm) = (P * L.powi(3) / (48.0 * EI), P * L / 4.0);
+    assert!(((y - wy) / wy).abs() < 1e-9, "{y} vs {wy}");
+    // the moment is recovered from the nodal solution with a round-off of about ε (L/h)²
+    // (2.2e-8 here; 2.5e-9 measured), whatever the solve
+    assert!(((m - wm) / wm).abs() < 1e-7, "{m} vs {wm}");
+}

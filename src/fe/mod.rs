@@ -17,6 +17,7 @@ pub mod flight;
 pub mod modal_superposition;
 pub mod modes;
 pub mod newmark;
+pub mod pcg;
 pub mod prepared;
 pub mod probe;
 pub mod quasi_static;

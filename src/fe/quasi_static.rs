@@ -119,13 +119,23 @@ enum Lines<'a> {
     Solve(Box<PerStep<'a>>),
 }
 
-/// The fallback: the previous instant's solution starts the refinement of the next (the
-/// loads move little in a step), so a few corrections per step reach the round-off floor.
+/// A per-instant solve stops when its correction is below this fraction of |u|: the paths are
+/// one to 1e-12 of each quantity's largest value (`tests/quasi_static_lines.rs`), finer than the
+/// ten significant digits the CSVs print; the error left is about a contraction times it.
+pub const PER_STEP_TOLERANCE: f64 = 1e-12;
+
+/// The fallback: the last two instants' solutions, extrapolated linearly, start the solve of
+/// the next (the loads move by v dt, the solution is C¹ in their positions), so a step needs
+/// one or two corrections.
 struct PerStep<'a> {
     solver: StaticSolver<'a>,
     recovery: Recovery,
     f: Vec<f64>,
     u: Vec<f64>,
+    /// the solution of the instant before `u`'s
+    before: Vec<f64>,
+    /// corrections (or CG iterations) made, over every instant
+    corrections: usize,
     moment: Vec<f64>,
     shear: Vec<f64>,
 }
@@ -151,6 +161,8 @@ impl<'a> QuasiStatic<'a> {
                 recovery: Recovery::new(mesh, sys),
                 f: vec![0.0; n],
                 u: vec![0.0; n + 1],
+                before: vec![0.0; n],
+                corrections: 0,
                 moment: vec![0.0; nn],
                 shear: vec![0.0; nn],
             })),
@@ -220,7 +232,12 @@ impl<'a> QuasiStatic<'a> {
                     }
                 }
                 let n = sys.size();
-                s.solver.refine(&s.f, &mut s.u[..n], 1e-13)?;
+                for i in 0..n {
+                    let guess = 2.0 * s.u[i] - s.before[i];
+                    s.before[i] = s.u[i];
+                    s.u[i] = guess;
+                }
+                s.corrections += s.solver.refine(&s.f, &mut s.u[..n], PER_STEP_TOLERANCE)?;
                 let scratch = (&mut s.moment[..], &mut s.shear[..]);
                 let (rec, pts) = (&mut s.recovery, &self.points);
                 read(
@@ -236,6 +253,14 @@ impl<'a> QuasiStatic<'a> {
             }
         }
         Ok(&self.values)
+    }
+
+    /// The corrections (or CG iterations) the per-instant solves made so far; 0 on lines.
+    pub fn corrections(&self) -> usize {
+        match &self.lines {
+            Lines::Table(_) => 0,
+            Lines::Solve(s) => s.corrections,
+        }
     }
 
     /// Whether the instants are read from influence lines.

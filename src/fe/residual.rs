@@ -18,15 +18,23 @@ use crate::model::mesh::Mesh;
 /// An element's stiffness matrix and its four equation numbers.
 type ElementStiffness = ([[f64; 4]; 4], [Option<usize>; 4]);
 
+/// A number and its Veltkamp split: (value, high half, low half), high + low = value exactly,
+/// each with at most 26 significant bits, so products of halves are exact (Dekker 1971).
+type Split = (f64, f64, f64);
+
 /// `A = K + σ M` of one bridge, for exact residuals.
 #[derive(Debug, Clone)]
 pub struct ShiftedOperator<'a> {
     sys: &'a BridgeSystem,
     elements: Vec<ElementStiffness>,
     springs: Vec<(usize, f64)>,
+    /// each element's stiffness entries split (`Split`), row by row
+    split_k: Vec<[Split; 16]>,
+    /// x split for the current product, one entry per DOF
+    split_x: Vec<Split>,
     /// per element: the rows of its strain energy (end curvatures, shear strain)
     energy: Vec<EnergyRows>,
-    sigma_m: Vec<f64>,
+    sigma_m: Vec<Split>,
     lo: Vec<f64>,
 }
 
@@ -40,6 +48,26 @@ fn exact_add(hi: &mut f64, lo: &mut f64, c: f64, v: f64) {
     *lo += pe + se;
 }
 
+/// `exact_add` of split factors: the product's rounding error from the halves (Dekker's
+/// TwoProduct), the same exact number `mul_add` gives, without a call to a software `fma`
+/// on targets built without the FMA instruction. `sign` is ±1.
+#[inline]
+fn exact_add_split(hi: &mut f64, lo: &mut f64, sign: f64, c: &Split, v: &Split) {
+    let p = c.0 * v.0;
+    let pe = ((c.1 * v.1 - p) + c.1 * v.2 + c.2 * v.1) + c.2 * v.2;
+    let (s, se) = two_sum(*hi, sign * p);
+    *hi = s;
+    *lo += sign * pe + se;
+}
+
+/// Veltkamp's split of `a` (`Split`); exact for |a| below about 1e300.
+#[inline]
+fn split(a: f64) -> Split {
+    let t = 134_217_729.0 * a; // 2^27 + 1
+    let h = t - (t - a);
+    (a, h, a - h)
+}
+
 /// s + e = a + b exactly (Knuth).
 #[inline]
 fn two_sum(a: f64, b: f64) -> (f64, f64) {
@@ -50,8 +78,12 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
 
 impl<'a> ShiftedOperator<'a> {
     pub fn new(sys: &'a BridgeSystem, mesh: &Mesh, sigma: f64) -> ShiftedOperator<'a> {
-        let elements = (0..mesh.element_count())
+        let elements: Vec<ElementStiffness> = (0..mesh.element_count())
             .map(|e| (Element::of(mesh, e).stiffness(), sys.dofs.element(e)))
+            .collect();
+        let split_k = elements
+            .iter()
+            .map(|(ke, _)| std::array::from_fn(|k| split(ke[k / 4][k % 4])))
             .collect();
         let mut springs = Vec::new();
         for &(node, s) in &mesh.supports {
@@ -71,7 +103,9 @@ impl<'a> ShiftedOperator<'a> {
             elements,
             energy,
             springs,
-            sigma_m: sys.m.iter().map(|m| sigma * m).collect(),
+            split_k,
+            split_x: vec![(0.0, 0.0, 0.0); sys.size()],
+            sigma_m: sys.m.iter().map(|m| split(sigma * m)).collect(),
             lo: vec![0.0; sys.size()],
         }
     }
@@ -126,24 +160,42 @@ impl<'a> ShiftedOperator<'a> {
         }
         let lo = &mut self.lo;
         lo.iter_mut().for_each(|v| *v = 0.0);
-        let mut add = |i: usize, c: f64, v: f64| exact_add(&mut out[i], &mut lo[i], sign * c, v);
-        for (ke, map) in &self.elements {
+        for (s, &v) in self.split_x.iter_mut().zip(x) {
+            *s = split(v);
+        }
+        let xs = &self.split_x;
+        const ZERO: Split = (0.0, 0.0, 0.0);
+        for ((_, map), ks) in self.elements.iter().zip(&self.split_k) {
+            // the element's four forces in double-double, four independent sums side by side
+            let xe = map.map(|d| d.map_or(ZERO, |j| xs[j]));
+            let (mut h, mut l) = ([0.0; 4], [0.0; 4]);
+            for c in 0..4 {
+                for a in 0..4 {
+                    exact_add_split(&mut h[a], &mut l[a], sign, &ks[4 * a + c], &xe[c]);
+                }
+            }
             for (a, ra) in map.iter().enumerate() {
-                let Some(i) = *ra else { continue };
-                for (c, cb) in map.iter().enumerate() {
-                    if let Some(j) = *cb {
-                        add(i, ke[a][c], x[j]);
-                    }
+                if let Some(i) = *ra {
+                    let (s, se) = two_sum(out[i], h[a]);
+                    out[i] = s;
+                    lo[i] += l[a] + se;
                 }
             }
         }
         for &(d, s) in &self.springs {
-            add(d, s, x[d]);
+            exact_add(&mut out[d], &mut lo[d], sign * s, x[d]);
         }
         let sys = self.sys;
-        for i in 0..sys.size() {
+        // σ = 0 (a static solve): no mass term to add
+        let rows = if self.sigma_m.iter().any(|s| s.0 != 0.0) {
+            sys.size()
+        } else {
+            0
+        };
+        for i in 0..rows {
             for p in sys.col_ptr[i]..sys.col_ptr[i + 1] {
-                add(i, self.sigma_m[p], x[sys.row_idx[p]]);
+                let j = sys.row_idx[p];
+                exact_add_split(&mut out[i], &mut lo[i], sign, &self.sigma_m[p], &xs[j]);
             }
         }
         for (o, l) in out.iter_mut().zip(lo.iter()) {

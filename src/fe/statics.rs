@@ -4,6 +4,7 @@ use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::element::Element;
 use crate::fe::factor::SpdFactor;
+use crate::fe::pcg::{Operators, Pcg, PcgFailure};
 use crate::model::mesh::Mesh;
 
 /// Add a point force `p` (N, upward positive) at `x` through the Hermite shape functions.
@@ -37,9 +38,27 @@ pub fn uniform_load(mesh: &Mesh, sys: &BridgeSystem, q: f64) -> Vec<f64> {
 
 /// Refinement stops when a correction is below this fraction of the solution.
 const REFINE_TOLERANCE: f64 = 1e-15;
-/// Largest first-solve error (the contraction of iterative refinement) vbi accepts: above it
-/// refinement converges too slowly, or not at all, to reach 1e-8 in a few iterations.
+/// Largest first-solve error (the contraction of iterative refinement) vbi accepts on a
+/// Timoshenko section whose shear rigidity is far too small (`Mesh::shear_limited`): above it
+/// the element's own round-off, which no residual removes, is what the solves see.
 pub const MAX_CONTRACTION: f64 = 0.2;
+/// Stationary refinement serves meshes whose first solve is at most this wrong (each
+/// correction gains three digits or more, five reach 1e-15: about 3,200 elements over a span);
+/// finer ones are solved by conjugate gradients (`pcg.rs`), which converge on them in a few
+/// iterations where the stationary corrections would need dozens, or diverge past 1.
+pub const STATIONARY_UP_TO: f64 = 1e-3;
+/// Conjugate-gradient iterations a solve may take: a few per slow mode the factor gets wrong
+/// (measured: 2 to 4 per solve at 10,000 elements over 100 m, about 20 at 100,000).
+const MAX_PCG_ITERATIONS: usize = 200;
+
+/// How a `StaticSolver` refines its first solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Refinement {
+    /// u += K̃⁻¹(f − K u), the residual in deformation form (`BridgeSystem::internal_force`)
+    Stationary,
+    /// conjugate gradients on the exact element-by-element K, preconditioned by the factor
+    Pcg,
+}
 
 /// K factorised once, with solves refined to the exact element equations.
 ///
@@ -47,17 +66,23 @@ pub const MAX_CONTRACTION: f64 = 0.2;
 /// element), so one Cholesky solve in double precision loses that many digits: 2e-6 at 1,000
 /// elements on the seed's 100 m span, 9 % at 10,000 (measured; `validation/fine-meshes.md`).
 /// The factor's round-off acts like a fixed perturbation of K, so each iteration of
-/// refinement, u += K̃⁻¹(f − K u) with K u from `BridgeSystem::internal_force`, shrinks the error
-/// by that same factor (Higham 2002, §12.1). `contraction` is measured on the bridge itself:
-/// the first-solve error of unit loads at the span midpoints.
+/// stationary refinement, u += K̃⁻¹(f − K u) with K u from `BridgeSystem::internal_force`,
+/// shrinks the error by that same factor (Higham 2002, §12.1); above `STATIONARY_UP_TO` the
+/// solves are conjugate gradients with the factor as preconditioner and the exact residual
+/// (`pcg.rs`), which converge beyond the point where the stationary iteration diverges.
+/// `contraction` is measured on the bridge itself: the first-solve error of unit loads at the
+/// span midpoints.
 pub struct StaticSolver<'a> {
     mesh: &'a Mesh,
     sys: &'a BridgeSystem,
     factor: SpdFactor,
     r: Vec<f64>,
     kx: Vec<f64>,
+    pcg: Pcg,
     /// relative error of one unrefined solve, the factor refinement shrinks the error by
     pub contraction: f64,
+    /// the refinement chosen from `contraction`
+    pub refinement: Refinement,
 }
 
 impl<'a> StaticSolver<'a> {
@@ -90,7 +115,9 @@ impl<'a> StaticSolver<'a> {
             factor,
             r: vec![0.0; n],
             kx: vec![0.0; n],
+            pcg: Pcg::new(n),
             contraction: 0.0,
+            refinement: Refinement::Stationary,
         };
         let mut f = vec![0.0; n];
         for x in mesh.span_midpoints() {
@@ -99,21 +126,36 @@ impl<'a> StaticSolver<'a> {
         let mut plain = f.clone();
         s.factor.solve_in_place(&mut plain, 1);
         let mut refined = plain.clone();
-        // the contraction is not known yet: refine as far as it goes
+        // the contraction is not known yet: refine as far as it goes, by conjugate gradients
+        // when the stationary corrections stall or converge too slowly to be the cheaper
         s.contraction = 0.5;
-        s.refine(&f, &mut refined, REFINE_TOLERANCE)
-            .map_err(shear)?;
-        let norm = max_abs(&refined);
-        s.contraction = if norm > 0.0 {
-            plain
-                .iter()
-                .zip(&refined)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max)
-                / norm
-        } else {
-            0.0
+        let stationary = s.refine_stationary(&f, &mut refined, REFINE_TOLERANCE);
+        let measure = |refined: &[f64]| {
+            let norm = max_abs(refined);
+            if norm > 0.0 {
+                plain
+                    .iter()
+                    .zip(refined)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max)
+                    / norm
+            } else {
+                0.0
+            }
         };
+        s.contraction = measure(&refined);
+        // a Timoshenko shear rigidity far too small stalls the stationary corrections at the
+        // element's own round-off, which no iteration removes: refused as before CG existed
+        if let (Err(e), Some(_)) = (&stationary, mesh.shear_limited()) {
+            return Err(shear(VbiError::Numerical(e.to_string())));
+        }
+        if stationary.is_err() || s.contraction > STATIONARY_UP_TO {
+            s.refinement = Refinement::Pcg;
+            refined.copy_from_slice(&plain);
+            s.refine_pcg(&f, &mut refined, REFINE_TOLERANCE)
+                .map_err(shear)?;
+            s.contraction = measure(&refined);
+        }
         // a measured contraction scatters with the rounding: it names a cause, it does not
         // decide whether a mesh runs
         if s.contraction > MAX_CONTRACTION {
@@ -131,10 +173,61 @@ impl<'a> StaticSolver<'a> {
         self.refine(f, u, REFINE_TOLERANCE).map(|_| ())
     }
 
+    /// `u` = K̃⁻¹`u`: one unrefined solve with the factor (what refinement starts from).
+    pub fn first_solve(&mut self, u: &mut [f64]) {
+        self.factor.solve_in_place(u, 1);
+    }
+
     /// Refine `u` (a first solve, or a nearby solution as the starting guess) towards K u = f
-    /// until a correction is below `tol` of |u|. Returns the number of corrections made; fails
-    /// when refinement stalls above `stall_floor`.
+    /// until a correction is below `tol` of |u|, by the bridge's `refinement`. Returns the
+    /// number of corrections (or CG iterations) made.
     pub fn refine(&mut self, f: &[f64], u: &mut [f64], tol: f64) -> Result<usize> {
+        match self.refinement {
+            Refinement::Stationary => self.refine_stationary(f, u, tol),
+            Refinement::Pcg => self.refine_pcg(f, u, tol),
+        }
+    }
+
+    /// `refine` by conjugate gradients on the exact K (`pcg.rs`) whatever `refinement` says;
+    /// fails with the cause when they do not converge.
+    pub fn refine_pcg(&mut self, f: &[f64], u: &mut [f64], tol: f64) -> Result<usize> {
+        let (mesh, sys) = (self.mesh, self.sys);
+        // K u in deformation form both for the residual and for the products: it keeps rigid
+        // motions force-free to the last bit, where a product with the element matrices'
+        // rounded entries (even summed exactly) is off by about ε (L/h)² on smooth u (2.4e-9
+        // at 10,000 elements over 100 m, measured), so one PCG pass is the solve
+        let mut fast = |x: &[f64], out: &mut [f64]| sys.internal_force(mesh, x, out);
+        let kx = &mut self.kx;
+        let mut exact = |x: &[f64], b: &[f64], out: &mut [f64]| {
+            sys.internal_force(mesh, x, kx);
+            for i in 0..out.len() {
+                out[i] = b[i] - kx[i];
+            }
+        };
+        let mut ops = Operators {
+            exact: &mut exact,
+            fast: &mut fast,
+            eta: 0.0,
+        };
+        let out = self
+            .pcg
+            .solve(&mut ops, &mut self.factor, f, u, tol, MAX_PCG_ITERATIONS);
+        out.map_err(|e| {
+            let why = match e {
+                PcgFailure::Indefinite => self.contraction.max(MAX_CONTRACTION),
+                PcgFailure::NoConvergence { last } => last.max(MAX_CONTRACTION),
+            };
+            VbiError::Numerical(
+                self.mesh
+                    .shear_limited()
+                    .unwrap_or_else(|| conditioning_limit(self.mesh, why)),
+            )
+        })
+    }
+
+    /// `refine` by stationary corrections whatever `refinement` says; fails when they stall
+    /// above `stall_floor`.
+    pub fn refine_stationary(&mut self, f: &[f64], u: &mut [f64], tol: f64) -> Result<usize> {
         // no load (e.g. the vehicle has left the bridge): the solution is exactly zero, and
         // a relative test could only be met once the corrections underflowed
         if f.iter().all(|&v| v == 0.0) {
