@@ -18,6 +18,7 @@ pub mod modal_superposition;
 pub mod modes;
 pub mod newmark;
 pub mod parked_modes;
+pub mod pcg;
 pub mod prepared;
 pub mod probe;
 pub mod quasi_static;
