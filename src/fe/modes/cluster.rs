@@ -84,7 +84,7 @@ fn clustered(sys: &BridgeSystem, p: usize, params: &ModeParams, default: Plan) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fe::modes::solve;
+    use crate::fe::modes::subspace::subspace;
     use crate::model::mesh::Section;
     use crate::model::support::Support;
 
@@ -117,13 +117,13 @@ mod tests {
         let sys = BridgeSystem::assemble(&mesh);
         let p = plan(&sys, &mesh, 3, &params);
         assert!(p.sigma < 0.0 && p.cluster.unwrap() > 11, "{p:?}");
-        let modes = solve(&sys, &mesh, &params).unwrap();
+        let modes = subspace(&sys, &mesh, &params, None).unwrap();
         assert!(modes.iterations < 100, "{}", modes.iterations);
         let few = ModeParams {
             max_iterations: 2,
             ..params
         };
-        let msg = solve(&sys, &mesh, &few).unwrap_err().to_string();
+        let msg = subspace(&sys, &mesh, &few, None).unwrap_err().to_string();
         assert!(
             msg.contains("did not converge in 2 iterations")
                 && msg.contains("cluster of")

@@ -1,6 +1,7 @@
-//! Natural frequencies and mode shapes of `K φ = ω² M φ`: shift-invert subspace iteration
-//! (Bathe, *Finite Element Procedures*, 1996, §11.6) on the sparse Cholesky factor of K + σM for
-//! up to about a quarter of the DOFs, a dense solve beyond that.
+//! Natural frequencies and mode shapes of `K φ = ω² M φ`: sliced shift-invert Lanczos
+//! (`lanczos`) on band LDLᵀ factors of K − σM for up to about a quarter of the DOFs, a dense
+//! solve beyond that; shift-invert subspace iteration (Bathe, *Finite Element Procedures*,
+//! 1996, §11.6) where the band is too wide for the band factor, and to polish the dense modes.
 //!
 //! Inverse iteration works on (K + σM)⁻¹M, whose dominant eigenvalues are the lowest modes, so
 //! they converge to relative accuracy near machine precision — a dense eigensolver on the
@@ -16,6 +17,8 @@
 
 mod cluster;
 mod dense;
+mod lanczos;
+mod shifted_factor;
 pub mod sturm;
 mod subspace;
 
@@ -25,13 +28,14 @@ use crate::model::mesh::Mesh;
 use dense::dense;
 use subspace::{subspace, subspace_fits};
 
-/// Settings of the subspace iteration.
+/// Settings of the eigen-solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModeParams {
     /// number of modes wanted
     pub count: usize,
     /// relative change of every wanted eigenvalue between iterations that counts as converged
     pub tolerance: f64,
+    /// subspace iterations, or Lanczos steps of one run of a slice, at most
     pub max_iterations: usize,
 }
 
@@ -89,9 +93,10 @@ pub fn subspace_max(n: usize) -> usize {
     (0..=n).rev().find(|&p| subspace_fits(p, n)).unwrap_or(0)
 }
 
-/// Lowest `params.count` modes of the assembled bridge: by subspace iteration while the block
-/// fits in half the DOFs, else by a dense solve whose lowest, least accurate modes are then
-/// polished by the subspace iteration. Any count up to the number of free DOFs.
+/// Lowest `params.count` modes of the assembled bridge: by sliced Lanczos (subspace iteration
+/// on wide bands) while a block of 2p vectors would fit in half the DOFs, else by a dense
+/// solve whose lowest, least accurate modes are then polished by the subspace iteration. Any
+/// count up to the number of free DOFs.
 pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Modes> {
     params.validate()?;
     let n = sys.size();
@@ -102,7 +107,8 @@ pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Mod
         )));
     }
     if subspace_fits(p, n) {
-        return subspace(sys, mesh, params, None);
+        return lanczos::lanczos(sys, mesh, params)
+            .unwrap_or_else(|| subspace(sys, mesh, params, None));
     }
     if n > DENSE_MAX_DOFS {
         return Err(VbiError::usage(format!(

@@ -4,66 +4,29 @@
 //! vectors, so clustered eigenvalues (N equal spans: N nearly equal lowest frequencies) are
 //! counted and bracketed as easily as separated ones.
 
+use super::shifted_factor::ShiftedFactor;
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::banded::{half_bandwidth, ldlt_row};
 
-/// Widest half-bandwidth counted (a beam numbered along its length has 3).
-const MAX_BAND: usize = 64;
 /// Bisection steps at most (halving from the bracket to double precision takes ~60).
 const MAX_STEPS: usize = 200;
 
 /// Counts eigenvalues of the assembled bridge below a value.
 pub struct Sturm<'a> {
     sys: &'a BridgeSystem,
-    b: usize,
-    /// band rows of K − λM (as `banded`: row i holds columns i − b … i), reused
-    rows: Vec<f64>,
-    d: Vec<f64>,
+    factor: ShiftedFactor,
 }
 
 impl<'a> Sturm<'a> {
     /// `None` when the pattern's band is too wide for a band factor.
     pub fn new(sys: &'a BridgeSystem) -> Option<Sturm<'a>> {
-        let b = half_bandwidth(&sys.col_ptr, &sys.row_idx);
-        (b <= MAX_BAND).then(|| Sturm {
-            sys,
-            b,
-            rows: vec![0.0; sys.size() * (b + 1)],
-            d: vec![0.0; sys.size()],
-        })
+        ShiftedFactor::new(sys).map(|factor| Sturm { sys, factor })
     }
 
     /// The number of eigenvalues ω² below `lambda` (rad²/s²) of the matrices as assembled
     /// (K − λM formed as `BridgeSystem::combine` forms it, so an SPD factor of K + σM fails
     /// exactly when the count at −σ is not 0); `None` when a pivot is not finite.
     pub fn count_below(&mut self, lambda: f64) -> Option<usize> {
-        let (sys, b, w) = (self.sys, self.b, self.b + 1);
-        let n = sys.size();
-        let a = sys.combine(&[(1.0, &sys.k), (-lambda, &sys.m)]);
-        self.rows.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..n {
-            for p in sys.col_ptr[j]..sys.col_ptr[j + 1] {
-                let i = sys.row_idx[p];
-                if i >= j {
-                    self.rows[i * w + b - (i - j)] += a[p];
-                }
-            }
-        }
-        let (rows, d) = (&mut self.rows, &mut self.d);
-        let mut v = vec![0.0; b];
-        let mut negative = 0;
-        for i in 0..n {
-            let di = ldlt_row(rows, d, &mut v, i, b);
-            if !di.is_finite() {
-                return None;
-            }
-            if di < 0.0 {
-                negative += 1;
-            }
-            // an exact zero pivot: λ is an eigenvalue to the last bit; count it as above
-            d[i] = if di == 0.0 { f64::MIN_POSITIVE } else { di };
-        }
-        Some(negative)
+        self.factor.factor(self.sys, lambda)
     }
 
     /// The `k`-th lowest eigenvalue ω² (from 1), by bisection on counts to a relative width

@@ -294,10 +294,15 @@ impl Rng {
 
 /// Sign of a shape: its largest deflection entry positive.
 pub(super) fn orient(sys: &BridgeSystem, s: &mut [f64]) {
+    // which DOFs are deflections, once (asking per DOF made this O(n²))
+    let mut deflection = vec![false; s.len()];
+    for d in sys.dofs.node_dofs.iter().filter_map(|d| d[0]) {
+        deflection[d] = true;
+    }
     let big = s
         .iter()
         .enumerate()
-        .filter(|(i, _)| is_deflection(sys, *i))
+        .filter(|(i, _)| deflection[*i])
         .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
         .map_or(1.0, |(_, v)| v.signum());
     s.iter_mut().for_each(|v| *v *= big);
@@ -313,10 +318,6 @@ pub(super) fn shift(mesh: &Mesh) -> f64 {
         .map(|s| s.ei / s.mass)
         .fold(f64::INFINITY, f64::min);
     r / (l * l * l * l)
-}
-
-fn is_deflection(sys: &BridgeSystem, dof: usize) -> bool {
-    sys.dofs.node_dofs.iter().any(|d| d[0] == Some(dof))
 }
 
 pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
