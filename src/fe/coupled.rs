@@ -74,8 +74,17 @@ pub fn simulate_up_to(
     let n_snap = steps
         .checked_div(params.snapshot_every)
         .map_or(0, |k| k + 1);
-    let mut rec = Recorder::new(params, traffic, &sampler.points, steps, n_snap, t_exit)
-        .with_supports(&crate::fe::reactions::support_list(mesh));
+    let (_, windows) = traffic.run_windows(params, mesh.length())?;
+    let mut rec = Recorder::new(
+        params,
+        traffic,
+        &windows,
+        &sampler.points,
+        steps,
+        n_snap,
+        t_exit,
+    )
+    .with_supports(&crate::fe::reactions::support_list(mesh));
     let mut run = FeRun {
         prep,
         stepper,

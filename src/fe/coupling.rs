@@ -7,9 +7,9 @@ use crate::fe::assembly::BridgeSystem;
 use crate::fe::contact::ContactPoint;
 use crate::fe::dense_lu;
 use crate::fe::factor::factor_bridge;
+use crate::fe::vehicle_side::VehicleSide;
 use crate::model::mesh::Mesh;
 use crate::model::vehicle::{Contact, VehicleSystem};
-use nalgebra::DMatrix;
 
 /// Consistent initial bridge acceleration: M ÿ₀ = F₀ with the bridge at rest and the vehicle in
 /// static equilibrium. F₀ is zero unless an axle stands on a free DOF at t = 0 (e.g. a vehicle
@@ -94,9 +94,11 @@ pub fn dot_free(c: &ContactPoint, v: &[f64; 4], u: &[f64]) -> f64 {
 
 /// The contact terms of one step, per axle, with the coupling they give: the solved columns
 /// Wₐ = A⁻¹nₐ (in the solve block, column `col[a]`), G and S, from which any right-hand side's
-/// coupled solution follows in O(m·n). Sized once for the vehicle's axles.
+/// coupled solution follows in O(m·n). Sized once: per axle, and m × m for the most axles
+/// on the road at once.
 #[derive(Debug, Clone)]
 pub struct ContactTerms {
+    /// the leading dimension of the m × m matrices: the most axles on the road at once
     na: usize,
     /// where each axle touches the bridge (`None`: off the deck)
     pub on: Vec<Option<ContactPoint>>,
@@ -117,14 +119,14 @@ pub struct ContactTerms {
 }
 
 impl ContactTerms {
-    pub fn new(vehicle: &VehicleSystem) -> ContactTerms {
-        let na = vehicle.axles.len();
+    pub fn new(vehicle: &VehicleSystem, most: usize) -> ContactTerms {
+        let (all, na) = (vehicle.axles.len(), most);
         ContactTerms {
             na,
-            on: vec![None; na],
-            col: vec![0; na],
-            h: vec![[0.0f64; 4]; na],
-            kappa: vec![0.0; na],
+            on: vec![None; all],
+            col: vec![0; all],
+            h: vec![[0.0f64; 4]; all],
+            kappa: vec![0.0; all],
             active: Vec::with_capacity(na),
             tyre_dof: vehicle
                 .axles
@@ -160,8 +162,8 @@ impl ContactTerms {
     }
 
     /// G_ab = h_aᵀ W_b, S = I + G − G diag(κ) F with F_bc = (A_v⁻¹)_{j_b j_c}, from the solved
-    /// block.
-    pub fn assemble(&mut self, n: usize, av_inv: &DMatrix<f64>, block: &[f64]) {
+    /// block (F is zero between two vehicles).
+    pub fn assemble(&mut self, n: usize, veh: &VehicleSide, block: &[f64]) {
         let na = self.na;
         let (active, on, h, col) = (&self.active, &self.on, &self.h, &self.col);
         if active.is_empty() {
@@ -179,7 +181,9 @@ impl ContactTerms {
                 if let Some(jc) = self.tyre_dof[c] {
                     for (j, &b) in active.iter().enumerate() {
                         if let Some(jb) = self.tyre_dof[b] {
-                            s -= self.g[i * na + j] * self.kappa[b] * av_inv[(jb, jc)];
+                            if veh.vehicle_of[jb] == veh.vehicle_of[jc] {
+                                s -= self.g[i * na + j] * self.kappa[b] * veh.inv(jb, jc);
+                            }
                         }
                     }
                 }
@@ -189,13 +193,13 @@ impl ContactTerms {
     }
 
     /// From Y0 = A⁻¹b (padded, `y0[n] = 0`) and Z0 = A_v⁻¹r_v: sₐ = hₐᵀy from S s = hᵀY0 +
-    /// G κ Z0, then z = Z0 + Σ_c A_v⁻¹ e_{j_c} s_c and y = Y0 − Σ_b W_b (s_b − κ_b z_{j_b}).
-    /// False when S is singular.
+    /// G κ Z0, then z = Z0 + Σ_c A_v⁻¹ e_{j_c} s_c and y = Y0 − Σ_b W_b (s_b − κ_b z_{j_b}),
+    /// z over the carried vehicles' DOFs (`VehicleSide::dofs`). False when S is singular.
     #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
         n: usize,
-        av_inv: &DMatrix<f64>,
+        veh: &VehicleSide,
         block: &[f64],
         y0: &[f64],
         z0: &[f64],
@@ -203,7 +207,9 @@ impl ContactTerms {
         z: &mut [f64],
     ) -> bool {
         let (na, m) = (self.na, self.active.len());
-        z.copy_from_slice(z0);
+        for r in &veh.dofs {
+            z[r.clone()].copy_from_slice(&z0[r.clone()]);
+        }
         y[..n].copy_from_slice(&y0[..n]);
         if m == 0 {
             return true;
@@ -224,8 +230,11 @@ impl ContactTerms {
         }
         for (l, &c) in self.active.iter().enumerate() {
             if let Some(jc) = self.tyre_dof[c] {
-                for i in 0..z.len() {
-                    z[i] += av_inv[(i, jc)] * self.svec[l];
+                // A_v⁻¹ e_{j_c} is zero outside j_c's vehicle
+                let k = veh.vehicle_of[jc];
+                let (s, inv) = (veh.start[k], &veh.av_inv[k]);
+                for i in 0..inv.nrows() {
+                    z[s + i] += inv[(i, jc - s)] * self.svec[l];
                 }
             }
         }

@@ -12,7 +12,8 @@
 //! an impulse of O(dt²) per event, so the usual second order in dt is kept
 //! (`tests/unilateral.rs` measures it).
 
-use crate::model::vehicle::{Contact, VehicleSystem};
+use crate::model::traffic::Traffic;
+use crate::model::vehicle::Contact;
 use nalgebra::DMatrix;
 
 /// How many times one step may be taken again for a change of contact set.
@@ -27,11 +28,13 @@ pub struct Flight {
     pub event_t: Vec<f64>,
     /// per axle: k_t + c_t a1, the tyre's entry in the vehicle's effective matrix (0: no tyre)
     kappa: Vec<f64>,
-    /// per axle: the tyre DOF
+    /// per axle: the tyre DOF (stacked numbering), its vehicle and that vehicle's first DOF
     dof: Vec<Option<usize>>,
-    /// the effective matrix and its inverse with every tyre grounded
-    av_full: DMatrix<f64>,
-    av_inv_full: DMatrix<f64>,
+    vehicle: Vec<usize>,
+    start: Vec<usize>,
+    /// per vehicle: the effective matrix and its inverse with every tyre grounded
+    av_full: Vec<DMatrix<f64>>,
+    av_inv_full: Vec<DMatrix<f64>>,
     /// per axle: F (grounded) or δ (airborne) at the start of the step, N
     prev: Vec<f64>,
     /// per axle: switched in this step (it does not switch back within it)
@@ -46,14 +49,16 @@ impl Flight {
     /// All tyres on the road, each carrying its static load; `n` is the length of the
     /// bridge's state vectors (saved and restored with the vehicle's).
     pub fn new(
-        vehicle: &VehicleSystem,
-        av: &DMatrix<f64>,
-        av_inv: &DMatrix<f64>,
+        traffic: &Traffic,
+        av: &[DMatrix<f64>],
+        av_inv: &[DMatrix<f64>],
         a1: f64,
         n: usize,
     ) -> Flight {
+        let vehicle = &traffic.system;
         let na = vehicle.axles.len();
         let nv = vehicle.dofs();
+        let widest = traffic.blocks.iter().map(|b| b.dofs()).max().unwrap_or(0);
         let (kappa, dof) = vehicle
             .axles
             .iter()
@@ -71,12 +76,14 @@ impl Flight {
             event_t: vec![f64::NAN; na],
             kappa,
             dof,
-            av_full: av.clone(),
-            av_inv_full: av_inv.clone(),
+            vehicle: traffic.axle_vehicle.clone(),
+            start: traffic.dof_start.clone(),
+            av_full: av.to_vec(),
+            av_inv_full: av_inv.to_vec(),
             prev: vehicle.axles.iter().map(|ax| ax.static_load).collect(),
             switched: vec![false; na],
-            col: vec![0.0; nv],
-            row: vec![0.0; nv],
+            col: vec![0.0; widest],
+            row: vec![0.0; widest],
             saved: [
                 vec![0.0; n],
                 vec![0.0; n],
@@ -143,17 +150,23 @@ impl Flight {
         }
     }
 
-    /// The vehicle's effective matrix and inverse for the current contact set: each airborne
-    /// tyre's κ removed from A_v, its inverse by Sherman–Morrison,
+    /// Each vehicle's effective matrix and inverse for the current contact set: each airborne
+    /// tyre's κ removed from its A_v, the inverse by Sherman–Morrison,
     /// (A − κ e eᵀ)⁻¹ = A⁻¹ + κ A⁻¹e eᵀA⁻¹ / (1 − κ eᵀA⁻¹e). Allocates nothing.
-    pub fn matrices(&mut self, av: &mut DMatrix<f64>, av_inv: &mut DMatrix<f64>) {
-        av.copy_from(&self.av_full);
-        av_inv.copy_from(&self.av_inv_full);
-        let nv = av.nrows();
+    pub fn matrices(&mut self, avs: &mut [DMatrix<f64>], av_invs: &mut [DMatrix<f64>]) {
+        for (a, f) in avs.iter_mut().zip(&self.av_full) {
+            a.copy_from(f);
+        }
+        for (a, f) in av_invs.iter_mut().zip(&self.av_inv_full) {
+            a.copy_from(f);
+        }
         for a in 0..self.airborne.len() {
             let (Some(j), true) = (self.dof[a], self.airborne[a]) else {
                 continue;
             };
+            let v = self.vehicle[a];
+            let (av, av_inv) = (&mut avs[v], &mut av_invs[v]);
+            let (j, nv) = (j - self.start[v], av.nrows());
             let k = self.kappa[a];
             av[(j, j)] -= k;
             for i in 0..nv {

@@ -7,6 +7,8 @@
 //! 1 + m columns gives Y0 = A⁻¹b and Wₐ = A⁻¹nₐ, and the m scalars sₐ = hₐᵀy follow from an
 //! m × m system (`coupling.rs`). A step costs one sparse triangular solve pair with 1 + m
 //! columns, two sparse products and O(m²): O(DOFs), nothing factorised, nothing allocated.
+//! Only the vehicles whose window holds the step (`VehicleSide::carry`) are stepped, so a
+//! stream of vehicles costs what the vehicles on the road cost.
 
 use crate::error::{Result, VbiError};
 use crate::fe::contact::ContactPoint;
@@ -24,6 +26,7 @@ use crate::model::road::Road;
 use crate::model::run_params::RunParams;
 use crate::model::traffic::Traffic;
 use crate::model::vehicle::VehicleSystem;
+use std::ops::Range;
 
 /// The state of a crossing and the scratch of its steps.
 pub struct Stepper<'a> {
@@ -77,7 +80,10 @@ impl<'a> Stepper<'a> {
         let factor = prep.factor_for(params)?;
         let nm = prep.nm;
         let (n, nv, na) = (sys.size(), vehicle.dofs(), vehicle.axles.len());
-        let veh = VehicleSide::new(vehicle, &nm, params.contact, n + 1)?;
+        let (_, windows) = traffic.run_windows(params, mesh.length())?;
+        // the most axles on the road at once: the coupled columns of a step
+        let most = crate::fe::vehicle_side::most_axles(traffic, &windows);
+        let veh = VehicleSide::new(traffic, &nm, params.contact, n + 1, windows)?;
         let mut s = Stepper {
             prep,
             traffic,
@@ -96,12 +102,12 @@ impl<'a> Stepper<'a> {
             ydds: vec![0.0; n + 1],
             rb: vec![0.0; n],
             tmp: vec![0.0; n],
-            block: vec![0.0; n * (1 + na)],
+            block: vec![0.0; n * (1 + most)],
             zds: vec![0.0; nv],
             zdds: vec![0.0; nv],
             rv: vec![0.0; nv],
             z0: vec![0.0; nv],
-            terms: ContactTerms::new(vehicle),
+            terms: ContactTerms::new(vehicle, most),
             motion: vec![AxleMotion::default(); na],
             y0: vec![0.0; n + 1],
             dy: vec![0.0; n + 1],
@@ -137,6 +143,7 @@ impl<'a> Stepper<'a> {
     /// contact a step in which a tyre leaves or meets the road is taken again with the new
     /// contact set (`flight.rs`).
     pub fn step(&mut self, step: usize) -> Result<()> {
+        self.veh.carry(step);
         step_switching(self, step, self.params.dt)
     }
 
@@ -151,28 +158,27 @@ impl<'a> Stepper<'a> {
         self.right_hand_sides();
         self.contact_terms(t);
         // Z0 = A_v⁻¹ r_v
-        let nv = self.veh.z.len();
-        for i in 0..nv {
-            self.z0[i] = (0..nv).map(|j| self.veh.av_inv[(i, j)] * self.rv[j]).sum();
-        }
+        self.veh.solve_into(&self.rv, &mut self.z0);
         // one solve: [b | n_a for coupled axles]
         let n = self.n;
         self.block[..n].copy_from_slice(&self.rb);
         let cols = self.terms.fill_columns(n, &mut self.block);
         self.factor
             .solve_in_place(&mut self.block[..n * cols], cols);
-        self.terms.assemble(n, &self.veh.av_inv, &self.block);
+        self.terms.assemble(n, &self.veh, &self.block);
         self.y0[..n].copy_from_slice(&self.block[..n]);
-        let (av_inv, block) = (&self.veh.av_inv, &self.block);
-        if !self.terms.solve(
+        let mut z = std::mem::take(&mut self.veh.z);
+        let ok = self.terms.solve(
             n,
-            av_inv,
-            block,
+            &self.veh,
+            &self.block,
             &self.y0,
             &self.z0,
             &mut self.y,
-            &mut self.veh.z,
-        ) {
+            &mut z,
+        );
+        self.veh.z = z;
+        if !ok {
             return Err(singular());
         }
         if self.prep.refine && !self.refine() {
@@ -186,13 +192,16 @@ impl<'a> Stepper<'a> {
             &mut self.yd[..n],
             &mut self.ydd[..n],
         );
-        nm.correct(
-            &self.veh.z,
-            &self.zds,
-            &self.zdds,
-            &mut self.veh.zd,
-            &mut self.veh.zdd,
-        );
+        let veh = &mut self.veh;
+        for r in &veh.dofs {
+            nm.correct(
+                &veh.z[r.clone()],
+                &self.zds[r.clone()],
+                &self.zdds[r.clone()],
+                &mut veh.zd[r.clone()],
+                &mut veh.zdd[r.clone()],
+            );
+        }
         self.contact_forces();
         Ok(())
     }
@@ -208,13 +217,15 @@ impl<'a> Stepper<'a> {
             &mut self.yds[..n],
             &mut self.ydds[..n],
         );
-        nm.predict(
-            &self.veh.z,
-            &self.veh.zd,
-            &self.veh.zdd,
-            &mut self.zds,
-            &mut self.zdds,
-        );
+        for r in &self.veh.dofs {
+            nm.predict(
+                &self.veh.z[r.clone()],
+                &self.veh.zd[r.clone()],
+                &self.veh.zdd[r.clone()],
+                &mut self.zds[r.clone()],
+                &mut self.zdds[r.clone()],
+            );
+        }
         match self.c_over_m {
             Some(r) => {
                 for i in 0..n {
@@ -230,13 +241,14 @@ impl<'a> Stepper<'a> {
             ),
         }
         self.rb.iter_mut().for_each(|v| *v = -*v);
-        let (veh, nv) = (self.vehicle, self.veh.z.len());
-        for i in 0..nv {
-            let mut s = 0.0;
-            for j in 0..nv {
-                s += veh.mass[(i, j)] * self.zdds[j] + veh.damping[(i, j)] * self.zds[j];
-            }
-            self.rv[i] = -s;
+        for (&k, r) in self.veh.active.iter().zip(&self.veh.dofs) {
+            vehicle_rhs(
+                &self.traffic.blocks[k],
+                r,
+                &self.zds,
+                &self.zdds,
+                &mut self.rv,
+            );
         }
     }
 
@@ -246,7 +258,8 @@ impl<'a> Stepper<'a> {
         let (mesh, sys, p, nm, n) = (self.prep.mesh, self.prep.sys, self.params, self.nm, self.n);
         let tm = &mut self.terms;
         tm.active.clear();
-        for (a, ax) in self.vehicle.axles.iter().enumerate() {
+        for a in self.veh.axles.iter().flat_map(|r| r.clone()) {
+            let ax = &self.vehicle.axles[a];
             let m = AxleMotion::at(self.traffic, p, self.road, (mesh.start(), mesh.end()), t, a);
             let cp = if m.on_deck {
                 ContactPoint::at(mesh, &sys.dofs, m.x)
@@ -306,13 +319,7 @@ impl<'a> Stepper<'a> {
     /// the bridge's with K y in deformation form, solved with the same factor. False when the
     /// contact system is singular.
     fn refine(&mut self) -> bool {
-        let (mesh, sys, nm, n, nv) = (
-            self.prep.mesh,
-            self.prep.sys,
-            self.nm,
-            self.n,
-            self.veh.z.len(),
-        );
+        let (mesh, sys, nm, n) = (self.prep.mesh, self.prep.sys, self.nm, self.n);
         sys.effective_residual(
             mesh,
             nm.a0,
@@ -333,9 +340,16 @@ impl<'a> Stepper<'a> {
                 }
             }
         }
-        for i in 0..nv {
-            let s: f64 = (0..nv).map(|j| self.veh.av[(i, j)] * self.veh.z[j]).sum();
-            self.dz0[i] = self.rv[i] - s;
+        for (&k, r) in self.veh.active.iter().zip(&self.veh.dofs) {
+            crate::fe::vehicle_side::block_mul(
+                &self.veh.av[k],
+                r.start,
+                &self.veh.z,
+                &mut self.dz0,
+            );
+            for i in r.clone() {
+                self.dz0[i] = self.rv[i] - self.dz0[i];
+            }
         }
         for &c in &tm.active {
             if let Some(jc) = tm.tyre_dof[c] {
@@ -345,15 +359,12 @@ impl<'a> Stepper<'a> {
                     .dot(&tm.h[c], &self.y);
             }
         }
-        for i in 0..nv {
-            self.zres[i] = (0..nv).map(|j| self.veh.av_inv[(i, j)] * self.dz0[j]).sum();
-        }
+        self.veh.solve_into(&self.dz0, &mut self.zres);
         self.factor.solve_in_place(&mut self.y0[..n], 1);
-        let (av_inv, block) = (&self.veh.av_inv, &self.block);
         if !self.terms.solve(
             n,
-            av_inv,
-            block,
+            &self.veh,
+            &self.block,
             &self.y0,
             &self.zres,
             &mut self.dy,
@@ -364,8 +375,10 @@ impl<'a> Stepper<'a> {
         for i in 0..n {
             self.y[i] += self.dy[i];
         }
-        for i in 0..nv {
-            self.veh.z[i] += self.dz[i];
+        for r in &self.veh.dofs {
+            for i in r.clone() {
+                self.veh.z[i] += self.dz[i];
+            }
         }
         true
     }
@@ -373,7 +386,8 @@ impl<'a> Stepper<'a> {
     /// The contact forces (compressive positive) and their point loads from the new state.
     fn contact_forces(&mut self) {
         let (y, yd, ydd, z, zd) = (&self.y, &self.yd, &self.ydd, &self.veh.z, &self.veh.zd);
-        for (a, ax) in self.vehicle.axles.iter().enumerate() {
+        for a in self.veh.axles.iter().flat_map(|r| r.clone()) {
+            let ax = &self.vehicle.axles[a];
             let m = &self.motion[a];
             let on = self.terms.on[a];
             if self.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
@@ -390,8 +404,8 @@ impl<'a> Stepper<'a> {
             };
         }
         self.loads.clear();
-        for (a, c) in self.terms.on.iter().enumerate() {
-            if let Some(c) = c {
+        for a in self.veh.axles.iter().flat_map(|r| r.clone()) {
+            if let Some(c) = &self.terms.on[a] {
                 self.loads.push(c.load(self.veh.forces[a]));
             }
         }
@@ -403,6 +417,27 @@ impl<'a> Stepper<'a> {
         sys.matvec(&sys.m, &self.yd[..n], &mut self.tmp);
         let kin: f64 = self.tmp.iter().zip(&self.yd[..n]).map(|(a, b)| a * b).sum();
         0.5 * kin + 0.5 * sys.stiffness_form(mesh, &self.y[..n])
+    }
+}
+
+/// A vehicle's −(M_v z̈* + C_v ż*) over its DOFs `r` (stacked numbering), summed in the
+/// order of the stacked products it replaces.
+#[inline]
+pub fn vehicle_rhs(
+    v: &VehicleSystem,
+    r: &Range<usize>,
+    zds: &[f64],
+    zdds: &[f64],
+    out: &mut [f64],
+) {
+    let s = r.start;
+    let n = r.len();
+    for i in 0..n {
+        let mut acc = 0.0;
+        for j in 0..n {
+            acc += v.mass[(i, j)] * zdds[s + j] + v.damping[(i, j)] * zds[s + j];
+        }
+        out[s + i] = -acc;
     }
 }
 

@@ -188,7 +188,14 @@ pub fn scenario(case: &Case, speed_kmh: Option<f64>) -> Result<Scenario> {
             VbiError::Input { key, message, .. } => case.error(&key, message),
             other => other,
         })?;
-    let mut warnings = warnings(&params, mesh, &traffic.system, steps_on_deck);
+    // the stacked system's fastest mode is its fastest vehicle's (the blocks are apart)
+    let hz = |v: &VehicleSystem| fastest_mode(v).map_or(0.0, |m| m.0);
+    let fastest = traffic
+        .blocks
+        .iter()
+        .max_by(|a, b| hz(a).total_cmp(&hz(b)))
+        .unwrap_or(&traffic.system);
+    let mut warnings = warnings(&params, mesh, fastest, steps_on_deck);
     let explicit = run.acceleration_cutoff_hz.is_some();
     warnings.extend(cutoff_check(case, &bridge, &mut params, explicit)?);
     warnings.extend(crate::input::traffic_build::overlaps(

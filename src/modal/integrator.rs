@@ -68,7 +68,10 @@ pub fn simulate_modal_traffic(
     };
     let grid: Vec<Vec<[f64; 4]>> = nodes.iter().map(table).collect();
     let probe_tab: Vec<Vec<[f64; 4]>> = params.probes.iter().map(table).collect();
-    let mut rec = Recorder::new(params, traffic, &nodes, steps, 0, t_exit);
+    // every vehicle is integrated, but kept in its window, as the FE loops keep it
+    let windows = traffic.windows(params, len, steps)?;
+    let mut active = Vec::with_capacity(windows.len());
+    let mut rec = Recorder::new(params, traffic, &windows, &nodes, steps, 0, t_exit);
     let mut forces = vec![0.0; vehicle.axles.len()];
     let mut shapes = vec![[0.0f64; 4]; n];
     // the deck acceleration counts the modes at or below the cut-off only
@@ -122,7 +125,11 @@ pub fn simulate_modal_traffic(
             forces[a] = f;
             rec.contact_force(a, t, xa, f);
         }
+        active.clear();
+        active
+            .extend((0..windows.len()).filter(|&k| (windows[k].0..=windows[k].1).contains(&step)));
         let sample = VehicleSample {
+            active: &active,
             z,
             zd,
             // z̈ from the state's derivative (the ODE's right-hand side at this instant)
@@ -291,11 +298,11 @@ fn right_hand_side<'a>(
     let n = basis.modes;
     let nv = vehicle.dofs();
     let na = vehicle.axles.len();
+    // the modal method integrates every vehicle over the whole run in one Dormand–Prince
+    // system, so it keeps the stacked matrices (the FE loops carry a vehicle in its window)
+    let [mass, damping, stiffness] = traffic.stacked();
     let mv_inv = if nv > 0 {
-        vehicle
-            .mass
-            .clone()
-            .try_inverse()
+        mass.try_inverse()
             .ok_or_else(|| VbiError::Numerical("singular vehicle mass matrix".into()))?
     } else {
         DMatrix::zeros(0, 0)
@@ -317,7 +324,7 @@ fn right_hand_side<'a>(
         }
         for i in 0..nv {
             fv[i] = -(0..nv)
-                .map(|j| vehicle.stiffness[(i, j)] * z[j] + vehicle.damping[(i, j)] * zd[j])
+                .map(|j| stiffness[(i, j)] * z[j] + damping[(i, j)] * zd[j])
                 .sum::<f64>();
         }
         let mut rigid = false;

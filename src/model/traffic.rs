@@ -1,7 +1,9 @@
 //! The vehicles of one crossing: each with its entry time (when its first axle reaches its
 //! entry end) and direction, all at the run's speed law u(τ) = v τ + ½ a τ², τ = t − entry.
 //! The time loops carry them in one coupled system: their DOFs stacked in order, their axles
-//! in order, each axle placed by its own vehicle's kinematics. With an approach
+//! in order, each axle placed by its own vehicle's kinematics; the matrices stay per vehicle
+//! (`blocks`), never stacked densely, and a vehicle is carried only over its window
+//! (`windows`: while it is on the road, plus `after_exit`). With an approach
 //! (`road.approach_m`) every vehicle first rides that far on rigid ground before its entry
 //! end, at its initial speed, and the run goes on until the last axle is as far past the exit.
 
@@ -65,9 +67,13 @@ pub struct PlacedVehicle {
 /// The vehicles of a run stacked into one system.
 #[derive(Debug, Clone)]
 pub struct Traffic {
-    /// block-diagonal matrices, the DOFs and axles of vehicle 1, then 2, …; with several
-    /// vehicles the DOF names carry the prefix `v1_`, `v2_`, …
+    /// the DOFs and axles of vehicle 1, then 2, … (axles' tyre DOFs and comfort points in
+    /// this numbering); with several vehicles the DOF names carry the prefix `v1_`, `v2_`, ….
+    /// Its matrices are empty (0 × 0): each vehicle's are in `blocks` (`stacked` builds
+    /// the dense ones where a method needs them)
     pub system: VehicleSystem,
+    /// each vehicle's own system (its DOFs numbered from 0)
+    pub blocks: Vec<VehicleSystem>,
     pub placements: Vec<Placement>,
     /// the vehicle of each axle
     pub axle_vehicle: Vec<usize>,
@@ -103,9 +109,9 @@ impl Traffic {
         let nv: usize = vehicles.iter().map(|(v, _)| v.dofs()).sum();
         let mut sys = VehicleSystem {
             dof_names: Vec::with_capacity(nv),
-            mass: DMatrix::zeros(nv, nv),
-            damping: DMatrix::zeros(nv, nv),
-            stiffness: DMatrix::zeros(nv, nv),
+            mass: DMatrix::zeros(0, 0),
+            damping: DMatrix::zeros(0, 0),
+            stiffness: DMatrix::zeros(0, 0),
             axles: Vec::new(),
             cg_offset: vehicles.first().map_or(0.0, |(v, _)| v.cg_offset),
             total_mass: vehicles.iter().map(|(v, _)| v.total_mass).sum(),
@@ -113,6 +119,7 @@ impl Traffic {
         };
         let mut t = Traffic {
             system: VehicleSystem { ..sys.clone() },
+            blocks: vehicles.iter().map(|(v, _)| v.clone()).collect(),
             placements: vehicles.iter().map(|(_, p)| *p).collect(),
             axle_vehicle: Vec::new(),
             dof_start: Vec::new(),
@@ -131,13 +138,6 @@ impl Traffic {
                 String::new()
             };
             let n = v.dofs();
-            for i in 0..n {
-                for j in 0..n {
-                    sys.mass[(start + i, start + j)] = v.mass[(i, j)];
-                    sys.damping[(start + i, start + j)] = v.damping[(i, j)];
-                    sys.stiffness[(start + i, start + j)] = v.stiffness[(i, j)];
-                }
-            }
             for name in &v.dof_names {
                 sys.dof_names.push(format!("{prefix}{name}"));
                 t.dof_names.push((k, name.clone()));
@@ -164,6 +164,70 @@ impl Traffic {
         }
         t.system = sys;
         t
+    }
+
+    /// The dense block-diagonal mass, damping and stiffness of every vehicle stacked (the
+    /// modal method integrates them as one system; the FE loops keep the blocks).
+    pub fn stacked(&self) -> [DMatrix<f64>; 3] {
+        let nv = self.system.dofs();
+        let mut out = [(); 3].map(|_| DMatrix::zeros(nv, nv));
+        for (v, &s) in self.blocks.iter().zip(&self.dof_start) {
+            for (o, m) in out.iter_mut().zip([&v.mass, &v.damping, &v.stiffness]) {
+                o.view_mut((s, s), (v.dofs(), v.dofs())).copy_from(m);
+            }
+        }
+        out
+    }
+
+    /// Each vehicle's DOFs in the stacked numbering.
+    #[inline]
+    pub fn dof_range(&self, k: usize) -> std::ops::Range<usize> {
+        self.dof_start[k]..self.dof_start[k] + self.blocks[k].dofs()
+    }
+
+    /// Each vehicle's axles in the stacked numbering (they are in vehicle order).
+    pub fn axle_range(&self, k: usize) -> std::ops::Range<usize> {
+        let a0 = self.axle_vehicle.partition_point(|&v| v < k);
+        a0..self.axle_vehicle.partition_point(|&v| v <= k)
+    }
+
+    /// Each vehicle's window of `dt` steps, (first, last), inclusive, in a run of `steps`
+    /// steps on a deck `deck` metres long: from the step before its front axle reaches the
+    /// road (`approach` before its entry end; the deck without one) to the first step after
+    /// its last axle has left it (`approach` past its exit end) plus `after_exit`. Before it
+    /// the vehicle stands at rest in static equilibrium on level ground (the road is zero
+    /// beyond the approaches, `Road::at`); after it no axle touches the deck or the profile
+    /// again and the vehicle no longer matters to the run, so a time loop carries it only
+    /// in its window. One vehicle's window is the whole run.
+    pub fn windows(
+        &self,
+        params: &RunParams,
+        deck: f64,
+        steps: usize,
+    ) -> Result<Vec<(usize, usize)>> {
+        let reach = deck + self.approach;
+        self.placements
+            .iter()
+            .zip(&self.lengths)
+            .map(|(p, len)| {
+                let start = p.entry_time - self.lead_time;
+                // one step early: the first step then starts from the rest it keeps
+                let first = ((start / params.dt).floor() as usize).saturating_sub(1);
+                let end = p.entry_time + exit_time(params, reach + len)? + params.after_exit;
+                Ok((first.min(steps), params.steps(end).min(steps)))
+            })
+            .collect()
+    }
+
+    /// The run's step count (until the last axle has ridden the approach past the exit,
+    /// then `after_exit`) and each vehicle's window of steps (`windows`).
+    pub fn run_windows(
+        &self,
+        params: &RunParams,
+        deck: f64,
+    ) -> Result<(usize, Vec<(usize, usize)>)> {
+        let steps = params.steps(self.end_time(params, deck)? + params.after_exit);
+        Ok((steps, self.windows(params, deck, steps)?))
     }
 
     /// The placement of axle `a`'s vehicle.

@@ -138,20 +138,76 @@ pub fn history(res: &RunResult) -> Vec<Column<'_>> {
             Sci9,
         ));
     }
-    for (name, v) in vehicles.names.iter().zip(&vehicles.displacement) {
-        c.push(Column::borrowed(name.clone(), v, Sci9));
+    if vehicles.whole_run(res.timeline.times.len()) {
+        vehicle_columns(res, None, &mut c);
+    }
+    c
+}
+
+/// Whether the vehicles' histories go to `vehicle_<k>.csv`, one file a vehicle, rather than
+/// into history.csv: when some vehicle is kept only over its window on the road
+/// (`VehicleHistories::first_step`), as in a stream of vehicles.
+pub fn vehicle_files(res: &RunResult) -> bool {
+    !res.vehicles.whole_run(res.timeline.times.len())
+}
+
+/// The columns of `vehicle_<k + 1>.csv`: the instants vehicle `k` was kept (`t_s`), its DOFs,
+/// their rates and accelerations, its seats' accelerations and its tyres' contact forces,
+/// named as in history.csv.
+pub fn vehicle_history(res: &RunResult, k: usize) -> Vec<Column<'_>> {
+    let vehicles = &res.vehicles;
+    let len = (0..vehicles.names.len())
+        .find(|&d| vehicles.dofs[d].0 == k)
+        .map(|d| vehicles.acceleration[d].len())
+        .or_else(|| {
+            (0..vehicles.axle_names.len())
+                .find(|&a| vehicles.axle_vehicle[a] == k)
+                .map(|a| vehicles.contact_force[a].len())
+        })
+        .unwrap_or(0);
+    let times = crate::results::run_result::VehicleHistories::times(
+        &res.timeline.times,
+        vehicles.first_step[k],
+        len,
+    );
+    let mut c = vec![Column::borrowed("t_s", times, Format::Fixed6)];
+    vehicle_columns(res, Some(k), &mut c);
+    c
+}
+
+/// Every vehicle's columns (`None`) or vehicle `only`'s.
+fn vehicle_columns<'r>(res: &'r RunResult, only: Option<usize>, c: &mut Vec<Column<'r>>) {
+    use Format::*;
+    let vehicles = &res.vehicles;
+    let dof = |d: usize| only.is_none_or(|k| vehicles.dofs[d].0 == k);
+    let axle = |a: usize| only.is_none_or(|k| vehicles.axle_vehicle[a] == k);
+    let names = || vehicles.names.iter().enumerate().filter(|(d, _)| dof(*d));
+    for (d, name) in names() {
+        c.push(Column::borrowed(
+            name.clone(),
+            &vehicles.displacement[d],
+            Sci9,
+        ));
     }
     // each vehicle DOF's rate and acceleration: body_bounce_m → body_bounce_m_s, _m_s2;
     // body_pitch_rad → _rad_s, _rad_s2
-    for (name, v) in vehicles.names.iter().zip(&vehicles.velocity) {
-        c.push(Column::borrowed(format!("{name}_s"), v, Sci9));
+    for (d, name) in names() {
+        c.push(Column::borrowed(
+            format!("{name}_s"),
+            &vehicles.velocity[d],
+            Sci9,
+        ));
     }
-    for (name, v) in vehicles.names.iter().zip(&vehicles.acceleration) {
-        c.push(Column::borrowed(format!("{name}_s2"), v, Sci9));
+    for (d, name) in names() {
+        c.push(Column::borrowed(
+            format!("{name}_s2"),
+            &vehicles.acceleration[d],
+            Sci9,
+        ));
     }
     // the vertical accelerations where the people sit and at the body's c.g.
     for p in &vehicles.comfort_points {
-        if p.weighting == crate::results::weighting::Weighting::Wk {
+        if p.weighting == crate::results::weighting::Weighting::Wk && dof(p.dof) {
             c.push(Column::borrowed(
                 format!("acceleration_{}_m_s2", p.name),
                 &vehicles.acceleration[p.dof],
@@ -159,14 +215,15 @@ pub fn history(res: &RunResult) -> Vec<Column<'_>> {
             ));
         }
     }
-    for (k, v) in vehicles.contact_force.iter().enumerate() {
-        c.push(Column::borrowed(
-            format!("contact_force_{}_n", vehicles.axle_names[k]),
-            v,
-            Sci9,
-        ));
+    for (a, v) in vehicles.contact_force.iter().enumerate() {
+        if axle(a) {
+            c.push(Column::borrowed(
+                format!("contact_force_{}_n", vehicles.axle_names[a]),
+                v,
+                Sci9,
+            ));
+        }
     }
-    c
 }
 
 /// The columns of `envelope.csv`: per node, the largest |y| and |M| with their times, then the
@@ -423,11 +480,18 @@ pub fn run_files(
 ) -> Vec<(PathBuf, Vec<u8>)> {
     let summary = run_summary(speed_kmh, res, statics, damping);
     let json = serde_json::to_vec_pretty(&summary).expect("serialising a JSON value");
-    vec![
+    let mut files = vec![
         (dir.join("history.csv"), csv(&history(res))),
         (dir.join("envelope.csv"), csv(&envelope(res))),
         (dir.join("summary.json"), json),
-    ]
+    ];
+    if vehicle_files(res) {
+        for k in 0..res.vehicles.first_step.len() {
+            let name = format!("vehicle_{}.csv", k + 1);
+            files.push((dir.join(name), csv(&vehicle_history(res, k))));
+        }
+    }
+    files
 }
 
 /// `sweep.csv` and `summary.json` of `vbi sweep`.

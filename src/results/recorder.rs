@@ -39,6 +39,9 @@ pub struct VehicleSample<'s> {
     pub zdd: &'s [f64],
     /// per axle, compressive positive, N
     pub forces: &'s [f64],
+    /// the vehicles on the road at the instant (in their windows, `Traffic::windows`),
+    /// ascending: only theirs are kept
+    pub active: &'s [usize],
 }
 
 /// One instant's field as the loop reads it, into the recorder's own buffers: the probes'
@@ -111,14 +114,20 @@ pub struct Recorder {
     reactions: Running,
     /// the instant being recorded, filled by the loop inside `record`
     buffers: FrameBuffers,
+    /// per vehicle: its DOFs and axles in the stacked numbering
+    dof_range: Vec<std::ops::Range<usize>>,
+    axle_range: Vec<std::ops::Range<usize>>,
 }
 
 impl Recorder {
     /// Buffers for a run of `steps` steps with envelopes at `points` and `snapshots` kept
-    /// fields.
+    /// fields; each vehicle is kept over its window of steps (`Traffic::windows`), so the
+    /// record grows with the vehicles on the road, not with every vehicle over the run.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         params: &RunParams,
         traffic: &Traffic,
+        windows: &[(usize, usize)],
         points: &[f64],
         steps: usize,
         snapshots: usize,
@@ -132,7 +141,19 @@ impl Recorder {
         };
         let np = params.probes.len();
         let vehicle = &traffic.system;
+        let nveh = traffic.blocks.len();
+        let dof_range: Vec<_> = (0..nveh).map(|k| traffic.dof_range(k)).collect();
+        let axle_range: Vec<_> = (0..nveh).map(|k| traffic.axle_range(k)).collect();
+        let span = |k: usize| windows[k].1 + 1 - windows[k].0.min(windows[k].1 + 1);
+        let kept = |on: bool, of: &dyn Fn(usize) -> usize, count: usize| -> Vec<Vec<f64>> {
+            (0..count)
+                .map(|i| Vec::with_capacity(if on { span(of(i)) } else { 0 }))
+                .collect()
+        };
+        let dof_vehicle = |d: usize| traffic.dof_names[d].0;
+        let axle_vehicle = |a: usize| traffic.axle_vehicle[a];
         let nv = vehicle.dofs();
+        let na = vehicle.axles.len();
         let res = RunResult {
             timeline: Timeline {
                 times: Vec::with_capacity(cap),
@@ -159,14 +180,16 @@ impl Recorder {
                 t_acceleration: vec![0.0; np],
             },
             vehicles: VehicleHistories {
-                displacement: series(nv),
-                velocity: series(nv),
-                acceleration: series(nv),
+                displacement: kept(params.histories, &dof_vehicle, nv),
+                velocity: kept(params.histories, &dof_vehicle, nv),
+                acceleration: kept(true, &dof_vehicle, nv),
+                first_step: windows.iter().map(|w| w.0).collect(),
+                axle_vehicle: traffic.axle_vehicle.clone(),
                 names: vehicle.dof_names.clone(),
                 dofs: traffic.dof_names.clone(),
                 axle_names: traffic.axle_names.clone(),
                 comfort_points: vehicle.comfort_points.clone(),
-                contact_force: series(vehicle.axles.len()),
+                contact_force: kept(params.histories, &axle_vehicle, na),
                 contact_loss: None,
                 airborne: (params.contact == ContactModel::Unilateral).then(Vec::new),
             },
@@ -210,6 +233,8 @@ impl Recorder {
             acceleration: RunningAbs::new(points.len()),
             reactions: Running::new(0),
             buffers: FrameBuffers::new(np, points.len()),
+            dof_range,
+            axle_range,
         }
     }
 
@@ -262,20 +287,24 @@ impl Recorder {
                 probes.velocity[k].push(p.velocity);
                 probes.acceleration[k].push(p.acceleration);
             }
-            for (k, v) in vehicle.z.iter().enumerate() {
-                vehicles.displacement[k].push(*v);
-                vehicles.velocity[k].push(vehicle.zd[k]);
-            }
-            for (k, f) in vehicle.forces.iter().enumerate() {
-                vehicles.contact_force[k].push(*f);
+            for &v in vehicle.active {
+                for k in self.dof_range[v].clone() {
+                    vehicles.displacement[k].push(vehicle.z[k]);
+                    vehicles.velocity[k].push(vehicle.zd[k]);
+                }
+                for k in self.axle_range[v].clone() {
+                    vehicles.contact_force[k].push(vehicle.forces[k]);
+                }
             }
             let history = &mut res.deck.reactions.history;
             for (h, r) in history.iter_mut().zip(&self.buffers.reactions) {
                 h.push(*r);
             }
         }
-        for (k, a) in vehicle.zdd.iter().enumerate() {
-            vehicles.acceleration[k].push(*a);
+        for &v in vehicle.active {
+            for k in self.dof_range[v].clone() {
+                vehicles.acceleration[k].push(vehicle.zdd[k]);
+            }
         }
         for (k, p) in self.buffers.probes.iter().enumerate() {
             let aa = p.acceleration.abs();

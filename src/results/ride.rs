@@ -45,10 +45,17 @@ pub fn ride_comfort(res: &RunResult) -> Result<Vec<PointComfort>, String> {
         .comfort_points
         .iter()
         .map(|c| {
+            // a vehicle is kept in its window (`VehicleHistories::first_step`): its record
+            // starts at t0, and the times below are counted from there
+            let t0 = tl
+                .times
+                .get(vehicles.first_of_dof(c.dof))
+                .copied()
+                .unwrap_or(0.0);
             let window = |from: f64, to: Option<f64>| ComfortParams {
                 weighting: c.weighting,
-                from_s: Some(from),
-                to_s: to,
+                from_s: Some((from - t0).max(0.0)),
+                to_s: to.map(|t| t - t0),
                 ..Default::default()
             };
             let bridge = window(tl.t_entry, Some(tl.t_exit.min(t_end)));
@@ -59,7 +66,7 @@ pub fn ride_comfort(res: &RunResult) -> Result<Vec<PointComfort>, String> {
                     point: c.name.clone(),
                     measures: rate(&y, &bridge)?,
                     whole_run: rate(&y, &window(0.0, None))?,
-                    approach: (tl.t_entry > 0.0)
+                    approach: (tl.t_entry > t0)
                         .then(|| rate(&y, &window(0.0, Some(tl.t_entry))).ok())
                         .flatten(),
                 })

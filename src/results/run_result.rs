@@ -183,15 +183,22 @@ pub struct ProbeHistories {
 
 /// The vehicles' side of the run: each DOF's histories and names, the axles' labels and
 /// contact forces, and the contact's events (the first loss, the flights). Everything here is
-/// indexed by vehicle DOF or by axle.
+/// indexed by vehicle DOF or by axle. A vehicle is kept while it is on the road (its window,
+/// `Traffic::windows`): its histories hold the instants `first_step[v]`, `first_step[v] + 1`,
+/// … of the timeline (one vehicle: every instant, `first_step` = [0]).
 #[derive(Debug, Clone)]
 pub struct VehicleHistories {
-    /// z, [dof][step], m or rad (with the histories)
+    /// z, [dof][instant of its window], m or rad (with the histories)
     pub displacement: Vec<Vec<f64>>,
-    /// ż, [dof][step], m/s or rad/s (with the histories)
+    /// ż, [dof][instant of its window], m/s or rad/s (with the histories)
     pub velocity: Vec<Vec<f64>>,
-    /// z̈, [dof][step], m/s² or rad/s², recorded in every run (ride comfort needs it)
+    /// z̈, [dof][instant of its window], m/s² or rad/s², recorded in every run (ride
+    /// comfort needs it)
     pub acceleration: Vec<Vec<f64>>,
+    /// per vehicle: the timeline index of its first kept instant
+    pub first_step: Vec<usize>,
+    /// per axle: its vehicle (0-based)
+    pub axle_vehicle: Vec<usize>,
     /// the DOFs' names in output (with several vehicles prefixed `v1_`, `v2_`, …)
     pub names: Vec<String>,
     /// each DOF's vehicle (0-based) and its name within that vehicle
@@ -200,7 +207,7 @@ pub struct VehicleHistories {
     pub axle_names: Vec<String>,
     /// the vehicle's ride-comfort points (seats, body)
     pub comfort_points: Vec<crate::model::vehicle::ComfortPoint>,
-    /// [axle][step], compressive positive, N (with the histories)
+    /// [axle][instant of its vehicle's window], compressive positive, N (with the histories)
     pub contact_force: Vec<Vec<f64>>,
     /// the first instant a tyre would pull on the road (or, unilateral, leaves it)
     pub contact_loss: Option<ContactLoss>,
@@ -215,6 +222,28 @@ impl VehicleHistories {
         self.dofs
             .iter()
             .position(|(v, n)| *v == vehicle && n == name)
+    }
+
+    /// The timeline index of DOF `dof`'s first kept instant.
+    pub fn first_of_dof(&self, dof: usize) -> usize {
+        self.first_step[self.dofs[dof].0]
+    }
+
+    /// The timeline index of axle `axle`'s first kept instant.
+    pub fn first_of_axle(&self, axle: usize) -> usize {
+        self.first_step[self.axle_vehicle[axle]]
+    }
+
+    /// The timeline index of the kept instants of `history` (a DOF's or an axle's) starting
+    /// at `first`: `times[first..first + len]`.
+    pub fn times<'t>(times: &'t [f64], first: usize, len: usize) -> &'t [f64] {
+        &times[first.min(times.len())..(first + len).min(times.len())]
+    }
+
+    /// Whether every vehicle is kept over every instant of a run of `instants` instants.
+    pub fn whole_run(&self, instants: usize) -> bool {
+        self.first_step.iter().all(|&f| f == 0)
+            && self.acceleration.iter().all(|a| a.len() == instants)
     }
 
     /// "the vehicle's <name>" for the first non-finite entry of the vehicle state `z`.

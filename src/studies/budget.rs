@@ -157,7 +157,7 @@ struct Shape {
     steps: f64,
     /// seconds simulated
     duration: f64,
-    /// columns recorded per step, and those written to history.csv
+    /// the bridge's columns recorded per step, and those written to history.csv
     recorded: f64,
     written: f64,
     nodes: f64,
@@ -165,8 +165,17 @@ struct Shape {
     /// the axles on the deck, averaged over the run's time (and the mean of their cube)
     on_deck: f64,
     on_deck_cubed: f64,
-    /// vehicle DOFs carried by every step (all vehicles, on the deck or not)
-    vehicle_dofs: f64,
+    /// per step, averaged over the run: the vehicles carried (those in their windows,
+    /// `Traffic::windows`), their DOFs, Σ n_k² of their blocks and their axles
+    carried: f64,
+    carried_dofs: f64,
+    carried_dofs2: f64,
+    carried_axles: f64,
+    /// the vehicles' kept values over their windows (z, ż, z̈ per DOF, a force per axle),
+    /// summed over the run
+    vehicle_values: f64,
+    /// Σ n_k² over every vehicle (their blocks live for the whole run)
+    dofs2: f64,
     vehicles: f64,
 }
 
@@ -177,11 +186,26 @@ fn shape(sc: &Scenario) -> Result<Shape> {
     let mesh = &sc.bridge.mesh;
     let duration = traffic.end_time(p, mesh.length())? + p.after_exit;
     let steps = p.steps(duration) as f64;
-    let (np, nv, na) = (
-        p.probes.len() as f64,
-        veh.dofs() as f64,
-        veh.axles.len() as f64,
-    );
+    let np = p.probes.len() as f64;
+    // each vehicle's window; a step count too large for usize has no windows to count
+    let windows = if steps < 1e12 {
+        traffic.run_windows(p, mesh.length())?.1
+    } else {
+        vec![(0, usize::MAX - 1); traffic.blocks.len()]
+    };
+    let (mut carried, mut dofs, mut dofs2, mut axles, mut values, mut all2) =
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for (k, (b, w)) in traffic.blocks.iter().zip(&windows).enumerate() {
+        let span = (w.1 as f64 - w.0 as f64 + 1.0).min(steps + 1.0);
+        let (n, na) = (b.dofs() as f64, traffic.axle_range(k).len() as f64);
+        carried += span;
+        dofs += span * n;
+        dofs2 += span * n * n;
+        axles += span * na;
+        values += span * (3.0 * n + na);
+        all2 += n * n;
+    }
+    let per_step = |x: f64| x / (steps + 1.0);
     // the axles on the deck at a few hundred instants of the run
     let samples = 256;
     let (lo, hi) = (mesh.start(), mesh.end());
@@ -199,22 +223,30 @@ fn shape(sc: &Scenario) -> Result<Shape> {
         duration,
         on_deck: on,
         on_deck_cubed: on3,
-        vehicle_dofs: nv,
+        carried: per_step(carried),
+        carried_dofs: per_step(dofs),
+        carried_dofs2: per_step(dofs2),
+        carried_axles: per_step(axles),
+        vehicle_values: values,
+        dofs2: all2,
         vehicles: traffic.placements.len() as f64,
-        // times, x_front, 5 per probe, vehicle, contact, the two per-step maxima
-        recorded: 4.0 + 5.0 * np + nv + na,
-        written: 2.0 + 5.0 * np + nv + na,
+        // times, x_front, 5 per probe, the two per-step maxima
+        recorded: 4.0 + 5.0 * np,
+        written: 2.0 + 5.0 * np,
         nodes: mesh.nodes.len() as f64,
-        axles: na,
+        axles: veh.axles.len() as f64,
     })
 }
 
 /// One crossing by `method`; `histories`: history.csv is written (simulate), not only kept.
 pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estimate> {
     let s = shape(sc)?;
-    let record = (s.steps + 1.0) * s.recorded * 8.0;
+    let record = (s.steps + 1.0) * s.recorded * 8.0 + s.vehicle_values * 8.0;
     let output = if histories {
-        (s.steps + 1.0) * s.written * CELL_BYTES + s.nodes * 5.0 * CELL_BYTES
+        // history.csv, and the vehicles' columns over their windows (vehicle_<k>.csv)
+        (s.steps + 1.0) * s.written * CELL_BYTES
+            + (s.vehicle_values + s.carried * (s.steps + 1.0)) * CELL_BYTES
+            + s.nodes * 5.0 * CELL_BYTES
     } else {
         0.0
     };
@@ -241,7 +273,10 @@ pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estima
             (
                 (dofs * n * 8.0 + s.nodes * n * 24.0).max(basis.memory),
                 basis.seconds * FLOPS
-                    + s.steps * (n * (s.axles * 8.0 + s.nodes * 8.0 + n * 2.0) + s.nodes * 12.0),
+                    + s.steps
+                        * (n * (s.carried_axles * 8.0 + s.nodes * 8.0 + n * 2.0)
+                            + s.nodes * 12.0
+                            + vehicle_step_ops(&s)),
             )
         }
         Method::Modal { modes } => {
@@ -282,44 +317,40 @@ pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estima
         steps: s.steps,
         memory: model + record + snapshots + output * HISTORY_COPIES + traffic_bytes(&s),
         output,
-        seconds: ops / FLOPS + output * 5e-9 + s.steps * s.vehicles * POST_PER_VEHICLE_STEP,
+        seconds: ops / FLOPS + output * 5e-9 + s.steps * s.carried * POST_PER_VEHICLE_STEP,
     })
 }
 
 /// Copies of history.csv's text held while it is written (cells, lines, the file's bytes).
 const HISTORY_COPIES: f64 = 3.0;
-/// Per vehicle and step, the passes after the stepping (the quasi-static maxima, comfort
-/// filters, envelopes): measured 18-28 µs with 10 to 150 half-cars.
-const POST_PER_VEHICLE_STEP: f64 = 2e-5;
-/// Per axle and step, the stepper's contact terms (measured 3.5 µs with 10 half-cars).
-const CONTACT_OPS: f64 = 3500.0;
+/// Per vehicle and step of its window, the passes after the stepping (the comfort filters,
+/// the quasi-static maxima, the files): measured 3.6 µs a half-car-step over 300 half-cars
+/// 0.1 s apart on a 20 m span (1.5e5 half-car-steps, 0.55 s beyond the stepping).
+const POST_PER_VEHICLE_STEP: f64 = 4e-6;
+/// Per axle carried and step, the stepper's contact terms (measured 3.5 µs with 10 half-cars
+/// in the stacked solve; a carried axle's share of a stream step is about 1 µs).
+const CONTACT_OPS: f64 = 1500.0;
 
-/// Bytes of the vehicles' dense matrices: mass, damping, stiffness, A_v and its inverse,
-/// and their copies for a unilateral contact.
+/// Bytes of the vehicles' blocks: mass, damping, stiffness, A_v and its inverse, and their
+/// copies for a unilateral contact, per vehicle (never stacked).
 fn vehicle_matrices(s: &Shape) -> f64 {
-    8.0 * s.vehicle_dofs * s.vehicle_dofs * 8.0
+    8.0 * s.dofs2 * 8.0 + s.vehicles * 600.0
 }
 
-/// Bytes per vehicle and step beyond the recorder's columns (its seats' and tyres' histories
-/// as kept for comfort and contact checks): measured about 650 in all with half-cars.
+/// Bytes per vehicle beyond the recorder's columns: the per-DOF and per-axle state, names
+/// and windows (the recorded values are in `Shape::vehicle_values`).
 fn traffic_bytes(s: &Shape) -> f64 {
-    (s.steps + 1.0) * s.vehicles * 250.0
+    s.vehicles * 2000.0
 }
 
-/// One FE step's work on the vehicles, in flop-equivalents: three products with dense
-/// n_v × n_v matrices (M_v z̈*, C_v ż*, A_v⁻¹ r_v) read across their columns, whose cost per
-/// entry grows from about 2 ns in cache by about 1 ns per MB of the three matrices (measured
-/// with 60, 100, 150 and 200 half-cars of 6 DOFs: 5 ns at 3.1 MB, 10 ns at 8.6 MB, 20 ns at
-/// 19 MB, 83 ns at 35 MB on a loaded machine); each axle's contact terms; and the contact
-/// system of the axles on the deck (m³).
+/// One step's work on the vehicles it carries (in their windows), in flop-equivalents: the
+/// block products M_v z̈*, C_v ż*, A_v⁻¹ r_v (2 flops an entry each), each carried axle's
+/// contact terms, and the contact system of the axles on the deck (m³ and m · n_v).
 fn vehicle_step_ops(s: &Shape) -> f64 {
-    let nv2 = s.vehicle_dofs * s.vehicle_dofs;
-    let bytes = 3.0 * nv2 * 8.0;
-    let ns_per_entry = (2.0 + 1.2 * bytes / 1e6).min(200.0);
-    3.0 * nv2 * ns_per_entry * FLOPS * 1e-9
-        + s.axles * CONTACT_OPS
+    6.0 * s.carried_dofs2
+        + s.carried_axles * CONTACT_OPS
         + 2.0 * s.on_deck_cubed
-        + 2.0 * s.on_deck * s.vehicle_dofs
+        + 2.0 * s.on_deck * s.carried_dofs
 }
 
 /// Iterations of the subspace iteration assumed: its block of 2p columns gains a factor
@@ -442,7 +473,7 @@ pub fn refined_crossing(sc: &Scenario, elements: usize, spans: usize, dt: f64) -
         memory: dofs * BYTES_PER_DOF + record + vehicle_matrices(&s),
         output: 0.0,
         seconds: steps * (dofs * (1.0 + s.on_deck) * 15.0 + vehicle_step_ops(&s)) / FLOPS
-            + steps * s.vehicles * POST_PER_VEHICLE_STEP,
+            + steps * s.carried * POST_PER_VEHICLE_STEP,
     })
 }
 

@@ -50,8 +50,17 @@ pub fn simulate_fe_modal(
     let n_snap = steps
         .checked_div(params.snapshot_every)
         .map_or(0, |k| k + 1);
-    let mut rec = Recorder::new(params, traffic, &sampler.points, steps, n_snap, t_exit)
-        .with_supports(&crate::fe::reactions::support_list(basis.mesh));
+    let (_, windows) = traffic.run_windows(params, deck)?;
+    let mut rec = Recorder::new(
+        params,
+        traffic,
+        &windows,
+        &sampler.points,
+        steps,
+        n_snap,
+        t_exit,
+    )
+    .with_supports(&crate::fe::reactions::support_list(basis.mesh));
     let mut run = FeModalRun { stepper, sampler };
     time_loop::run(&mut run, &mut rec, params, steps)?;
     let mut res = rec.finish();

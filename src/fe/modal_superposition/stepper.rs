@@ -6,7 +6,9 @@
 //!   A_v z − Σ e_j ηₐᵀ q = r_v,
 //! with C_q = ΦᵀCΦ (or diag 2ζω). Without a coupled axle on the deck (moving forces, or the
 //! vehicles off it) the two blocks are apart and each is solved by its factor, prepared once;
-//! otherwise the (nm + nv) system is assembled and eliminated densely. Nothing allocates.
+//! otherwise the (nm + nv) system is assembled and eliminated densely, nv the DOFs of the
+//! vehicles the step carries (those in their windows, `VehicleSide::carry`). Nothing
+//! allocates.
 
 use crate::error::{Result, VbiError};
 use crate::fe::contact::ContactPoint;
@@ -14,6 +16,7 @@ use crate::fe::dense_lu;
 use crate::fe::modal_superposition::basis::ModalBridge;
 use crate::fe::newmark::Newmark;
 use crate::fe::recovery::PointLoad;
+use crate::fe::stepper::vehicle_rhs;
 use crate::fe::switching::{step_switching, Switching};
 use crate::fe::vehicle_side::VehicleSide;
 use crate::model::contact_kinematics::AxleMotion;
@@ -47,9 +50,11 @@ pub struct ModalStepper<'a> {
     /// right-hand sides [bridge; vehicle], and the solve's copy
     rhs: Vec<f64>,
     sol: Vec<f64>,
-    /// the coupled (nm + nv)² matrix, row-major, and its row swaps
+    /// the coupled (nm + nv)² matrix of the carried vehicles, row-major, and its row swaps
     big: Vec<f64>,
     swaps: Vec<usize>,
+    /// per vehicle: its first DOF in the coupled system's numbering (while carried)
+    local: Vec<usize>,
     on: Vec<Option<ContactPoint>>,
     /// each axle's motion and the instant it was taken at
     motion: Vec<(f64, AxleMotion)>,
@@ -98,7 +103,9 @@ impl<'a> ModalStepper<'a> {
                 "the modal effective matrix is singular".into(),
             ));
         }
-        let veh = VehicleSide::new(vehicle, &nm_, params.contact, m)?;
+        let (_, windows) = traffic.run_windows(params, basis.mesh.length())?;
+        let most = crate::fe::vehicle_side::most_dofs(traffic, &windows);
+        let veh = VehicleSide::new(traffic, &nm_, params.contact, m, windows)?;
         let mut s = ModalStepper {
             basis,
             traffic,
@@ -118,9 +125,10 @@ impl<'a> ModalStepper<'a> {
             zs: vec![0.0; nv],
             zdds: vec![0.0; nv],
             rhs: vec![0.0; m + nv],
-            sol: vec![0.0; m + nv],
-            big: vec![0.0; (m + nv) * (m + nv)],
-            swaps: vec![0; m + nv],
+            sol: vec![0.0; m + most],
+            big: vec![0.0; (m + most) * (m + most)],
+            swaps: vec![0; m + most],
+            local: vec![0; traffic.blocks.len()],
             on: vec![None; na],
             motion: vec![(f64::NAN, AxleMotion::default()); na],
             phi_n: vec![0.0; na * m],
@@ -217,56 +225,61 @@ impl<'a> ModalStepper<'a> {
     /// Advance from step − 1 to `step` (t = step dt). Allocates nothing. With unilateral
     /// contact a step in which a tyre leaves or meets the road is taken again (`fe/flight.rs`).
     pub fn step(&mut self, step: usize) -> Result<()> {
+        self.veh.carry(step);
         step_switching(self, step, self.params.dt)
     }
 
     /// One Newmark step with the current contact set.
     fn trial(&mut self, step: usize) -> Result<()> {
         let t = step as f64 * self.params.dt;
-        let (m, nv, nm) = (self.q.len(), self.veh.z.len(), self.nm);
+        let (m, nm) = (self.q.len(), self.nm);
         nm.predict(&self.q, &self.qd, &self.qdd, &mut self.qs, &mut self.qdds);
-        nm.predict(
-            &self.veh.z,
-            &self.veh.zd,
-            &self.veh.zdd,
-            &mut self.zs,
-            &mut self.zdds,
-        );
+        for r in &self.veh.dofs {
+            nm.predict(
+                &self.veh.z[r.clone()],
+                &self.veh.zd[r.clone()],
+                &self.veh.zdd[r.clone()],
+                &mut self.zs[r.clone()],
+                &mut self.zdds[r.clone()],
+            );
+        }
         let c = &self.basis.damping;
         for i in 0..m {
             let cq: f64 = (0..m).map(|j| c[i * m + j] * self.qs[j]).sum();
             self.rhs[i] = -(self.qdds[i] + cq);
         }
-        let veh = self.vehicle;
-        for i in 0..nv {
-            let mut s = 0.0;
-            for j in 0..nv {
-                s += veh.mass[(i, j)] * self.zdds[j] + veh.damping[(i, j)] * self.zs[j];
-            }
-            self.rhs[m + i] = -s;
+        for (&k, r) in self.veh.active.iter().zip(&self.veh.dofs) {
+            vehicle_rhs(
+                &self.traffic.blocks[k],
+                r,
+                &self.zs,
+                &self.zdds,
+                &mut self.rhs[m..],
+            );
         }
         contact::contact_terms(self, t);
         if self.active.is_empty() {
             self.q.copy_from_slice(&self.rhs[..m]);
             dense_lu::solve(&self.ab_lu, &self.ab_swaps, m, m, &mut self.q);
-            for i in 0..nv {
-                self.veh.z[i] = (0..nv)
-                    .map(|j| self.veh.av_inv[(i, j)] * self.rhs[m + j])
-                    .sum();
-            }
+            let mut z = std::mem::take(&mut self.veh.z);
+            self.veh.solve_into(&self.rhs[m..], &mut z);
+            self.veh.z = z;
         } else if !self.coupled_solve() {
             return Err(VbiError::Numerical(format!(
                 "singular contact system at step {step} (t = {t:.6} s)"
             )));
         }
         nm.correct(&self.q, &self.qs, &self.qdds, &mut self.qd, &mut self.qdd);
-        nm.correct(
-            &self.veh.z,
-            &self.zs,
-            &self.zdds,
-            &mut self.veh.zd,
-            &mut self.veh.zdd,
-        );
+        let veh = &mut self.veh;
+        for r in &veh.dofs {
+            nm.correct(
+                &veh.z[r.clone()],
+                &self.zs[r.clone()],
+                &self.zdds[r.clone()],
+                &mut veh.zd[r.clone()],
+                &mut veh.zdd[r.clone()],
+            );
+        }
         contact::contact_forces(self, t);
         Ok(())
     }
@@ -280,9 +293,15 @@ impl<'a> ModalStepper<'a> {
         0.5 * e
     }
 
-    /// Assemble the coupled system of the step's active axles and solve it.
+    /// Assemble the coupled system of the step's active axles and the carried vehicles (their
+    /// DOFs numbered in the order carried) and solve it.
     fn coupled_solve(&mut self) -> bool {
-        let (m, nv) = (self.q.len(), self.veh.z.len());
+        let m = self.q.len();
+        let mut nv = 0;
+        for (&k, r) in self.veh.active.iter().zip(&self.veh.dofs) {
+            self.local[k] = nv;
+            nv += r.len();
+        }
         let s = m + nv;
         for i in 0..m {
             self.big[i * s..i * s + m].copy_from_slice(&self.ab[i * m..(i + 1) * m]);
@@ -291,11 +310,16 @@ impl<'a> ModalStepper<'a> {
                 .for_each(|v| *v = 0.0);
         }
         for i in 0..nv {
-            self.big[(m + i) * s..(m + i) * s + m]
+            self.big[(m + i) * s..(m + i + 1) * s]
                 .iter_mut()
                 .for_each(|v| *v = 0.0);
-            for j in 0..nv {
-                self.big[(m + i) * s + m + j] = self.veh.av[(i, j)];
+        }
+        for (&k, r) in self.veh.active.iter().zip(&self.veh.dofs) {
+            let (l, av) = (self.local[k], &self.veh.av[k]);
+            for i in 0..r.len() {
+                for j in 0..r.len() {
+                    self.big[(m + l + i) * s + m + l + j] = av[(i, j)];
+                }
             }
         }
         for &a in &self.active {
@@ -309,6 +333,8 @@ impl<'a> ModalStepper<'a> {
                 }
             }
             if let Contact::Tyre { dof, .. } = self.vehicle.axles[a].contact {
+                let k = self.veh.vehicle_of[dof];
+                let dof = self.local[k] + dof - self.veh.start[k];
                 for i in 0..m {
                     self.big[i * s + m + dof] -= phi[i] * self.kappa[a];
                 }
@@ -317,12 +343,25 @@ impl<'a> ModalStepper<'a> {
                 }
             }
         }
-        self.sol.copy_from_slice(&self.rhs);
-        if !dense_lu::factor_solve(&mut self.big, &mut self.sol, &mut self.swaps, s, s) {
+        self.sol[..m].copy_from_slice(&self.rhs[..m]);
+        for (&k, r) in self.veh.active.iter().zip(&self.veh.dofs) {
+            let l = m + self.local[k];
+            self.sol[l..l + r.len()].copy_from_slice(&self.rhs[m + r.start..m + r.end]);
+        }
+        if !dense_lu::factor_solve(
+            &mut self.big[..s * s],
+            &mut self.sol[..s],
+            &mut self.swaps,
+            s,
+            s,
+        ) {
             return false;
         }
         self.q.copy_from_slice(&self.sol[..m]);
-        self.veh.z.copy_from_slice(&self.sol[m..]);
+        for (&k, r) in self.veh.active.iter().zip(&self.veh.dofs) {
+            let l = m + self.local[k];
+            self.veh.z[r.clone()].copy_from_slice(&self.sol[l..l + r.len()]);
+        }
         true
     }
 }

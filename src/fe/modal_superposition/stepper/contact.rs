@@ -17,7 +17,8 @@ pub(super) fn contact_terms(stepper: &mut ModalStepper<'_>, t: f64) {
         stepper.on[stepper.deck_axles[k]] = None;
     }
     stepper.deck_axles.clear();
-    for v in 0..stepper.vehicle_axles.len() {
+    for i in 0..stepper.veh.active.len() {
+        let v = stepper.veh.active[i];
         let (a0, a1, sorted) = stepper.vehicle_axles[v];
         let (lo, hi) = if sorted {
             // the deck and its approaches, with a margin of 1e-9 deck lengths; the deck
@@ -136,50 +137,52 @@ pub(super) fn contact_forces(stepper: &mut ModalStepper<'_>, t: f64) {
     }
 }
 
-/// The contact forces of every axle, from the new state (an axle not visited at t, far
-/// off the deck and its approaches, rides level ground).
+/// The contact forces of every axle of the carried vehicles, from the new state (an axle not
+/// visited at t, far off the deck and its approaches, rides level ground).
 fn coupled_forces(stepper: &mut ModalStepper<'_>, t: f64) {
     let m = stepper.q.len();
     let (p, mesh) = (stepper.params, stepper.basis.mesh);
-    for a in 0..stepper.vehicle.axles.len() {
-        let ax = stepper.vehicle.axles[a];
-        if stepper.motion[a].0 != t {
-            let mut mo = AxleMotion::at(
-                stepper.traffic,
-                p,
-                stepper.road,
-                (mesh.start(), mesh.end()),
-                t,
-                a,
-            );
-            mo.on_deck = false;
-            stepper.motion[a] = (t, mo);
-        }
-        let mo = &stepper.motion[a].1;
-        if stepper.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
-            let u = [&stepper.q[..], &stepper.qd, &stepper.qdd];
-            stepper.veh.gap[a] = if stepper.on[a].is_some() {
-                let read = reader(&stepper.phi_n, &stepper.phi_d, &stepper.phi_dd, a, m, u);
-                compression(&ax, mo, read, &stepper.veh.z)
+    for i in 0..stepper.veh.axles.len() {
+        for a in stepper.veh.axles[i].clone() {
+            let ax = stepper.vehicle.axles[a];
+            if stepper.motion[a].0 != t {
+                let mut mo = AxleMotion::at(
+                    stepper.traffic,
+                    p,
+                    stepper.road,
+                    (mesh.start(), mesh.end()),
+                    t,
+                    a,
+                );
+                mo.on_deck = false;
+                stepper.motion[a] = (t, mo);
+            }
+            let mo = &stepper.motion[a].1;
+            if stepper.veh.flight.as_ref().is_some_and(|fl| fl.airborne[a]) {
+                let u = [&stepper.q[..], &stepper.qd, &stepper.qdd];
+                stepper.veh.gap[a] = if stepper.on[a].is_some() {
+                    let read = reader(&stepper.phi_n, &stepper.phi_d, &stepper.phi_dd, a, m, u);
+                    compression(&ax, mo, read, &stepper.veh.z)
+                } else {
+                    compression(&ax, mo, no_bridge, &stepper.veh.z)
+                };
+                stepper.veh.forces[a] = 0.0;
+                continue;
+            }
+            stepper.veh.forces[a] = if stepper.on[a].is_some() {
+                let read = reader(
+                    &stepper.phi_n,
+                    &stepper.phi_d,
+                    &stepper.phi_dd,
+                    a,
+                    m,
+                    [&stepper.q, &stepper.qd, &stepper.qdd],
+                );
+                force(&ax, mo, read, &stepper.veh.z, &stepper.veh.zd)
             } else {
-                compression(&ax, mo, no_bridge, &stepper.veh.z)
+                force(&ax, mo, no_bridge, &stepper.veh.z, &stepper.veh.zd)
             };
-            stepper.veh.forces[a] = 0.0;
-            continue;
         }
-        stepper.veh.forces[a] = if stepper.on[a].is_some() {
-            let read = reader(
-                &stepper.phi_n,
-                &stepper.phi_d,
-                &stepper.phi_dd,
-                a,
-                m,
-                [&stepper.q, &stepper.qd, &stepper.qdd],
-            );
-            force(&ax, mo, read, &stepper.veh.z, &stepper.veh.zd)
-        } else {
-            force(&ax, mo, no_bridge, &stepper.veh.z, &stepper.veh.zd)
-        };
     }
 }
 
