@@ -77,3 +77,45 @@ fn sizes_read_in_plain_units() {
     assert_eq!(duration(90.0), "2 min");
     assert_eq!(duration(f64::INFINITY), "forever");
 }
+
+/// `count` seed half-cars `gap` s apart on a 20 m span (20 elements, dt = 1 ms, 72 km/h).
+fn stream(count: usize, gap: f64) -> Scenario {
+    let cars: String = (0..count)
+        .map(|k| {
+            format!(
+                "[[vehicles]]\nmodel = \"half-car\"\npreset = \"seed-half-car\"\nentry_time = {}\n",
+                gap * k as f64
+            )
+        })
+        .collect();
+    let text = format!(
+        "[bridge]\nspans = [20.0]\nsupports = [\"pinned\", \"pinned\"]\nE = 207e9\nI = 0.174\n\
+         mass_per_length = 20000.0\ndamping_per_length = 1750.0\nelements_per_span = 20\n\
+         [run]\nspeed_kmh = 72.0\ndt = 0.001\nafter_exit = 0.0\nprobes = [10.0]\n{cars}"
+    );
+    let case = Case::parse(&text, CaseSource::File("s.toml".into())).unwrap();
+    crate::input::build::scenario(&case, None).unwrap()
+}
+
+#[test]
+fn a_stream_is_estimated_by_its_vehicles_on_the_road() {
+    // 300 half-cars 1 s apart: once refused as needing 16.9 GiB of memory and 11.4 GiB of
+    // output, every vehicle's DOFs carried and recorded over the whole 301 s. Each vehicle is
+    // now carried and kept in its window (1.15 s), so the estimate is that of the bridge's
+    // record plus 300 windows. Measured 2026-12-23 (`vbi simulate`, whole process,
+    // /usr/bin/time): 5.8 s, 258 MB peak RSS, 152 MiB of files.
+    let e = crossing(&stream(300, 1.0), Method::Fe, true).unwrap();
+    assert!(e.check("simulate", false).is_ok(), "{e:?}");
+    let (mib, measured_rss, measured_out, measured_s) = (MIB, 258e6, 152.0 * MIB, 5.8);
+    for (what, est, got) in [
+        ("memory", e.memory, measured_rss),
+        ("output", e.output, measured_out),
+        ("time", e.seconds, measured_s),
+    ] {
+        assert!(
+            est > got / 2.5 && est < got * 2.5,
+            "{what}: estimated {est:.3e}, measured {got:.3e} ({} MiB)",
+            est / mib
+        );
+    }
+}
