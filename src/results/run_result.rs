@@ -236,7 +236,7 @@ impl VehicleHistories {
 
     /// The timeline index of the kept instants of `history` (a DOF's or an axle's) starting
     /// at `first`: `times[first..first + len]`.
-    pub fn times<'t>(times: &'t [f64], first: usize, len: usize) -> &'t [f64] {
+    pub fn times(times: &[f64], first: usize, len: usize) -> &[f64] {
         &times[first.min(times.len())..(first + len).min(times.len())]
     }
 

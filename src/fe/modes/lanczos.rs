@@ -318,7 +318,7 @@ impl<'a> Slicer<'a> {
         // the start: random, clear of every accepted mode and the locked ones
         let all: Vec<usize> = (0..self.values.len()).collect();
         self.start(&mut r, &mut mr, &all, locked);
-        let mut next_check = want.min(10).max(4);
+        let mut next_check = want.clamp(4, 10);
         for j in 0..steps {
             q.extend_from_slice(&r);
             mq.extend_from_slice(&mr);
@@ -354,7 +354,7 @@ impl<'a> Slicer<'a> {
             sys.matvec(&sys.m, &r, &mut mr);
             let mut b = dot(&r, &mr).max(0.0).sqrt();
             let last = j + 1 == steps;
-            if !(b > 1e-10 * h[j].abs().max(f64::MIN_POSITIVE)) && !last {
+            if (b.is_nan() || b <= 1e-10 * h[j].abs().max(f64::MIN_POSITIVE)) && !last {
                 // an invariant subspace: continue from a fresh vector orthogonal to it
                 r.iter_mut().for_each(|v| *v = self.rng.next());
                 self.start(&mut r, &mut mr, &all, locked);
