@@ -310,20 +310,25 @@ fn many_half_cars(n: usize) -> vbi::Scenario {
 }
 
 #[test]
-fn the_estimate_grows_with_the_vehicle_dofs_carried_not_only_the_axles() {
+fn the_estimate_grows_with_the_vehicles_on_the_deck_not_the_stream() {
     let est = |n| vbi::budget::crossing(&many_half_cars(n), vbi::Method::Fe, true).unwrap();
     let (a, b) = (est(30), est(100));
-    // each step carries every vehicle's DOFs through dense products: per step, at least the
-    // square of the vehicles' ratio (measured: 29 times from 30 to 100 half-cars)
+    // a vehicle is carried only while on the road (issue 27): 0.1 s apart at 72 km/h, about
+    // eleven half-cars are on the 20 m span at once in both streams, so a step costs the same
     let per_step = (b.seconds / b.steps) / (a.seconds / a.steps);
+    assert!((0.7..1.5).contains(&per_step), "{per_step}: {a:?} {b:?}");
+    // each vehicle's record is kept for its own window: memory grows with the vehicles
+    let vehicles = 100.0 / 30.0;
+    let memory = b.memory / a.memory;
     assert!(
-        per_step > (100.0f64 / 30.0).powi(2),
-        "{per_step}: {a:?} {b:?}"
+        (0.5 * vehicles..2.0 * vehicles).contains(&memory),
+        "{memory}: {a:?} {b:?}"
     );
-    // the histories of every vehicle over every step are kept
-    assert!(b.memory / b.steps > 3.0 * a.memory / a.steps, "{a:?} {b:?}");
-    // 300 half-cars: far past a minute, not "about 19 s"
-    assert!(est(300).seconds > 600.0);
+    // 300 half-cars: the run's length grows 7.4 times from 30 (31.2 s against 4.2 s of
+    // steps), and so does its time, not the square of the vehicles (it took > 120 s before)
+    let c = est(300);
+    let time = c.seconds / a.seconds;
+    assert!((5.0..15.0).contains(&time), "{time}: {a:?} {c:?}");
 }
 
 /// A case of 20 spans of 20 m, `elements` elements in all (about 2 × elements DOFs; 10,000 per

@@ -55,8 +55,13 @@ pub fn bridge_model(case: &Case) -> Result<BridgeModel> {
         }
     };
     // damage zones on the deck (a mesh file's is known only now), nodes at their ends
-    crate::input::damage_spec::check(case, Some((mesh.start(), mesh.end())))?;
-    let damage = crate::input::damage_spec::zones(case);
+    let zones = case.bridge.damage.as_deref();
+    let src = crate::input::damage_spec::Source {
+        file: &case.source.name(),
+        text: &case.text,
+    };
+    crate::input::damage_spec::check(zones, src, Some((mesh.start(), mesh.end())))?;
+    let damage = crate::input::damage_spec::zones(zones);
     let mesh = crate::model::damage::damaged(&mesh, &damage);
     let rayleigh = b.rayleigh.as_ref().map(rayleigh_of);
     if let Some(Rayleigh::Ratio { modes: [i, j], .. }) = rayleigh {

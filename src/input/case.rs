@@ -140,7 +140,12 @@ impl Case {
         case.text = text.to_string();
         let err = |key: &str, m: String| case.error(key, m);
         case.bridge.check(&err)?;
-        crate::input::damage_spec::check(&case, crate::input::damage_spec::uniform_deck(&case))?;
+        {
+            use crate::input::damage_spec as d;
+            let src = d::Source { file: &name, text };
+            let deck = d::uniform_deck(case.bridge.spans.as_deref(), case.bridge.mesh.is_some());
+            d::check(case.bridge.damage.as_deref(), src, deck)?;
+        }
         if let Some(t) = &case.vehicle {
             case.vehicle_model = Some(crate::input::vehicle_spec::from_table(t, &name, text)?);
         }

@@ -4,7 +4,6 @@
 //! the zone 1-based, `bridge.damage[2].to_m`, as a study varies it.
 
 use crate::error::{Result, VbiError};
-use crate::input::case::Case;
 use crate::model::damage::DamageZone;
 use crate::number_text::num;
 use serde::Deserialize;
@@ -21,29 +20,37 @@ pub struct DamageSpec {
     pub stiffness_factor: f64,
 }
 
+/// Where the zones were read: the file's name and its text (for the lines of messages).
+#[derive(Debug, Clone, Copy)]
+pub struct Source<'a> {
+    pub file: &'a str,
+    pub text: &'a str,
+}
+
 /// An input error at `key` of zone `k` (0-based), named `bridge.damage[k + 1].key` and
 /// located at its line.
-pub fn error(case: &Case, k: usize, key: &str, message: String) -> VbiError {
+pub fn error(src: Source, k: usize, key: &str, message: String) -> VbiError {
     let path = format!("bridge.damage[{k}].{key}");
     VbiError::Input {
-        file: case.source.name(),
-        line: crate::input::diagnostics::key_line(&case.text, &path),
+        file: src.file.to_string(),
+        line: crate::input::diagnostics::key_line(src.text, &path),
         key: format!("bridge.damage[{}].{key}", k + 1),
         message,
     }
 }
 
-/// Check the zones of `case`: finite ends, from < to, a factor in (0, 1], no overlap, and on
-/// the deck from `start` to `end` (m) when the deck is known (`None` before a mesh file is read).
-pub fn check(case: &Case, deck: Option<(f64, f64)>) -> Result<()> {
-    let Some(zones) = &case.bridge.damage else {
+/// Check the zones (`bridge.damage`) read from `src`: finite ends, from < to, a factor in
+/// (0, 1], no overlap, and on the deck from `start` to `end` (m) when the deck is known
+/// (`None` before a mesh file is read).
+pub fn check(zones: Option<&[DamageSpec]>, src: Source, deck: Option<(f64, f64)>) -> Result<()> {
+    let Some(zones) = zones else {
         return Ok(());
     };
     for (k, z) in zones.iter().enumerate() {
         for (key, v) in [("from_m", z.from_m), ("to_m", z.to_m)] {
             if !v.is_finite() {
                 return Err(error(
-                    case,
+                    src,
                     k,
                     key,
                     format!("= {}: expected a finite position in m", num(v)),
@@ -53,7 +60,7 @@ pub fn check(case: &Case, deck: Option<(f64, f64)>) -> Result<()> {
         let c = z.stiffness_factor;
         if !(c.is_finite() && c > 0.0 && c <= 1.0) {
             return Err(error(
-                case,
+                src,
                 k,
                 "stiffness_factor",
                 format!(
@@ -64,7 +71,7 @@ pub fn check(case: &Case, deck: Option<(f64, f64)>) -> Result<()> {
         }
         if z.from_m >= z.to_m {
             return Err(error(
-                case,
+                src,
                 k,
                 "to_m",
                 format!(
@@ -79,7 +86,7 @@ pub fn check(case: &Case, deck: Option<(f64, f64)>) -> Result<()> {
             for (key, v) in [("from_m", z.from_m), ("to_m", z.to_m)] {
                 if v < a - tol || v > b + tol {
                     return Err(error(
-                        case,
+                        src,
                         k,
                         key,
                         format!(
@@ -99,7 +106,7 @@ pub fn check(case: &Case, deck: Option<(f64, f64)>) -> Result<()> {
         let (p, q) = (&zones[w[0]], &zones[w[1]]);
         if q.from_m < p.to_m {
             return Err(error(
-                case,
+                src,
                 w[1],
                 "from_m",
                 format!(
@@ -117,21 +124,18 @@ pub fn check(case: &Case, deck: Option<(f64, f64)>) -> Result<()> {
 }
 
 /// The deck a uniform bridge's spans give, from 0 m (`None` with a mesh file).
-pub fn uniform_deck(case: &Case) -> Option<(f64, f64)> {
-    if case.bridge.mesh.is_some() {
+pub fn uniform_deck(spans: Option<&[f64]>, mesh_file: bool) -> Option<(f64, f64)> {
+    if mesh_file {
         return None;
     }
-    case.bridge
-        .spans
-        .as_ref()
-        .map(|s| (0.0, s.iter().sum::<f64>()))
+    spans.map(|s| (0.0, s.iter().sum::<f64>()))
 }
 
-/// The zones of `case` as model values (checked by `check`).
-pub fn zones(case: &Case) -> Vec<DamageZone> {
-    case.bridge
-        .damage
+/// The zones as model values (checked by `check`).
+pub fn zones(zones: Option<&[DamageSpec]>) -> Vec<DamageZone> {
+    zones
         .iter()
+        .copied()
         .flatten()
         .map(|z| DamageZone {
             from: z.from_m,
@@ -162,7 +166,7 @@ mod tests {
     #[test]
     fn good_zones_parse_and_bad_ones_are_named() {
         let ok = parse(&(zone("6.0", "8.0", "0.5") + &zone("8.0", "9.0", "1.0"))).unwrap();
-        assert_eq!(super::zones(&ok).len(), 2);
+        assert_eq!(super::zones(ok.bridge.damage.as_deref()).len(), 2);
         // zone 1 starts on line 9; its factor on line 11
         for (c, _) in [("0.0", 0), ("-0.5", 0), ("1.5", 0), ("nan", 0)] {
             let e = parse(&zone("6.0", "8.0", c)).unwrap_err();

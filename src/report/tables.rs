@@ -551,7 +551,7 @@ mod tests {
         let text = String::from_utf8(csv(&cols)).unwrap();
         assert_eq!(
             text,
-            "t_s,y_m,lift_s,refined\n0.000000,1.500000000e-3,,false\n0.001000,-2.000000000e0,0.250000,true\n"
+            "t_s,y_m,lift_s,refined\n0.000000,1.500000000e-03,,false\n0.001000,-2.000000000e+00,0.250000,true\n"
         );
         assert!(cols[2].to_f64()[0].is_nan());
         assert_eq!(cols[3].to_f64(), vec![0.0, 1.0]);

@@ -107,8 +107,14 @@ pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Mod
         )));
     }
     if subspace_fits(p, n) {
-        return lanczos::lanczos(sys, mesh, params)
-            .unwrap_or_else(|| subspace(sys, mesh, params, None));
+        // Lanczos first; the subspace iteration for wide bands, and where Lanczos cannot
+        // certify a slice (a cluster of hundreds of nearly equal frequencies, e.g. 200 equal
+        // spans: its Krylov space finds the cluster's modes too slowly); both are certified by
+        // the same Sturm counts
+        return match lanczos::lanczos(sys, mesh, params) {
+            Some(Ok(m)) => Ok(m),
+            Some(Err(_)) | None => subspace(sys, mesh, params, None),
+        };
     }
     if n > DENSE_MAX_DOFS {
         return Err(VbiError::usage(format!(
