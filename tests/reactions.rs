@@ -205,6 +205,25 @@ mod files {
             .collect()
     }
 
+    /// `vbi sweep CASE` at 30 and 40 km/h into `out`, with `extra` flags.
+    fn sweep_30_40(case: &std::path::Path, extra: &[&str], out: &std::path::Path) {
+        let mut args = vec!["sweep", case.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        args.extend([
+            "--from",
+            "30",
+            "--to",
+            "40",
+            "--step",
+            "10",
+            "--no-plots",
+            "--force",
+        ]);
+        args.extend(["--out", out.to_str().unwrap()]);
+        let (code, _, err) = common::vbi(&args);
+        assert_eq!(code, 0, "{err}");
+    }
+
     fn num(row: &std::collections::HashMap<String, String>, k: &str) -> f64 {
         row.get(k)
             .unwrap_or_else(|| panic!("no column {k}"))
@@ -228,21 +247,7 @@ mod files {
         std::fs::create_dir_all(&d).unwrap();
         let case = case(&d);
         let out = d.join("sweep");
-        let (code, _, err) = common::vbi(&[
-            "sweep",
-            case.to_str().unwrap(),
-            "--from",
-            "30",
-            "--to",
-            "40",
-            "--step",
-            "10",
-            "--no-plots",
-            "--force",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 0, "{err}");
+        sweep_30_40(&case, &[], &out);
         let rows = table(&out.join("sweep.csv"));
         let summary: serde_json::Value =
             serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
@@ -311,23 +316,7 @@ mod files {
         )
         .unwrap();
         let out = d.join("train");
-        let (code, _, err) = common::vbi(&[
-            "sweep",
-            case.to_str().unwrap(),
-            "--train",
-            train.to_str().unwrap(),
-            "--from",
-            "30",
-            "--to",
-            "40",
-            "--step",
-            "10",
-            "--no-plots",
-            "--force",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 0, "{err}");
+        sweep_30_40(&case, &["--train", train.to_str().unwrap()], &out);
         let rows = table(&out.join("sweep.csv"));
         let envelope = table(&out.join("envelope.csv"));
         assert_eq!(rows.len(), 2);

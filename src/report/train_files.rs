@@ -332,71 +332,6 @@ fn checks_json(c: &Checks) -> serde_json::Value {
     out
 }
 
-/// summary.json's `reactions`: the largest and the smallest support reaction over every
-/// train and speed (the schema's `reaction_max_n`, `reaction_min_n`, upward positive), with
-/// the train and speed, and that run's quasi-static maximum and reaction DAF.
-fn reactions_json(res: &TrainSweepResult) -> serde_json::Value {
-    let pick = |q: Q, larger: bool| {
-        res.curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(move |p| (c, p)))
-            .filter_map(|(c, p)| p.values.get(q).map(|v| (v, c, p)))
-            .max_by(|a, b| {
-                let o = a.0.total_cmp(&b.0);
-                if larger {
-                    o
-                } else {
-                    o.reverse()
-                }
-            })
-            .map(|(v, c, p)| {
-                serde_json::json!({
-                    "value_n": v, "train": c.name(), "speed_kmh": p.speed_kmh,
-                    "static_max_n": p.values.get(Q::StaticReactionMax),
-                    "daf_reaction": p.values.get(Q::DafReaction),
-                })
-            })
-    };
-    // per support: its extremes over every train and speed, with the train and speed of
-    // each, and the quasi-static extremes over the trains
-    let per_support: Vec<serde_json::Value> = res
-        .supports
-        .iter()
-        .enumerate()
-        .map(|(i, (x, kind))| {
-            let at = |pick: fn(&(f64, f64)) -> f64, larger: bool| {
-                res.curves
-                    .iter()
-                    .flat_map(|c| c.points.iter().map(move |p| (c, p)))
-                    .filter_map(|(c, p)| p.reactions.get(i).map(|r| (pick(r), c, p)))
-                    .reduce(|a, b| if (b.0 > a.0) == larger && b.0 != a.0 { b } else { a })
-                    .map(|(v, c, p)| serde_json::json!({"value_n": v, "train": c.name(), "speed_kmh": p.speed_kmh}))
-            };
-            let statics = |pick: fn(&(f64, f64)) -> f64, larger: bool| {
-                res.curves
-                    .iter()
-                    .filter_map(|c| c.static_reactions.get(i).map(|r| (pick(r), c)))
-                    .reduce(|a, b| if (b.0 > a.0) == larger && b.0 != a.0 { b } else { a })
-                    .map(|(v, c)| serde_json::json!({"value_n": v, "train": c.name()}))
-            };
-            serde_json::json!({
-                "support": i + 1,
-                "x_m": x,
-                "kind": kind.to_string(),
-                "max": at(|r| r.0, true),
-                "min": at(|r| r.1, false),
-                "static_max": statics(|r| r.0, true),
-                "static_min": statics(|r| r.1, false),
-            })
-        })
-        .collect();
-    serde_json::json!({
-        "max": pick(Q::ReactionMax, true),
-        "min": pick(Q::ReactionMin, false),
-        "supports": per_support,
-    })
-}
-
 /// `summary.json` of a train sweep by `method` (its name), with its EN 1991-2 checks.
 pub fn summary(method: &str, res: &TrainSweepResult, checks: &Checks) -> serde_json::Value {
     let g = |g: &Governing, unit: &str| {
@@ -463,7 +398,7 @@ pub fn summary(method: &str, res: &TrainSweepResult, checks: &Checks) -> serde_j
         })
         .collect::<Vec<_>>()
         .into();
-    summary["reactions"] = reactions_json(res);
+    summary["reactions"] = crate::report::reaction_tables::train_sweep_reactions(res);
     // the axles' distribution through the track (EN 1991-2 6.4.6.4 (4)), null for point axles
     summary["track_distribution"] = match &res.track {
         None => serde_json::Value::Null,
