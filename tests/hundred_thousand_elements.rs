@@ -212,3 +212,48 @@ fn a_time_step_too_large_for_100000_elements_is_refused_naming_dt() {
         "{e}"
     );
 }
+
+/// The lowest three modes on 100,000 elements: the frequencies are the closed form
+/// (kπ/L)² √(EI/ρ)/2π (the FE's own error, (kπh/L)⁴/1440, is below 1e-20 there: what is
+/// left is round-off), and the M-normalised shapes are √(2/ρL) sin(kπx/L). The solves are
+/// preconditioned by the factor of K + σM (`fe/modes/refined_solve.rs`); before, they
+/// stalled at 2.2e-10 in energy and the modal analysis refused the mesh.
+#[test]
+fn the_lowest_modes_on_100000_elements_are_the_closed_form() {
+    let mesh = samples::seed_mesh(N);
+    let sys = BridgeSystem::assemble(&mesh);
+    let params = vbi::ModeParams {
+        count: 3,
+        ..Default::default()
+    };
+    let modes = vbi::modes::solve(&sys, &mesh, &params).unwrap();
+    let amplitude = (2.0 / (RHO * L)).sqrt();
+    for k in 0..3 {
+        let wave = (k + 1) as f64 * std::f64::consts::PI / L;
+        let closed = wave * wave * (EI / RHO).sqrt() / (2.0 * std::f64::consts::PI);
+        let f = modes.frequency_hz(k);
+        eprintln!(
+            "mode {}: {f} Hz, closed form {closed}, {:e}",
+            k + 1,
+            f / closed - 1.0
+        );
+        assert!(
+            (f / closed - 1.0).abs() < 1e-11,
+            "mode {}: {f} vs {closed}",
+            k + 1
+        );
+        let w = vbi::modes::nodal_deflections(&sys, &modes.shapes[k]);
+        let off = mesh
+            .nodes
+            .iter()
+            .zip(&w)
+            .map(|(x, v)| (v - amplitude * (wave * x).sin()).abs())
+            .fold(0.0f64, f64::max);
+        eprintln!("  shape off by {:e} of its amplitude", off / amplitude);
+        assert!(
+            off < 1e-8 * amplitude,
+            "mode {}: shape off by {off:e}",
+            k + 1
+        );
+    }
+}

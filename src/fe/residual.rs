@@ -152,6 +152,49 @@ impl<'a> ShiftedOperator<'a> {
         sum
     }
 
+    /// Each element's end curvatures and shear strain of `x` (κ₀, κ₁, γ), each summed exactly
+    /// as in `stiffness_form`, into `out` (one entry per element).
+    pub fn strains(&self, x: &[f64], out: &mut [[f64; 3]]) {
+        for (((_, map), rows), o) in self.elements.iter().zip(&self.energy).zip(out.iter_mut()) {
+            let [b0, b1] = rows.curvature;
+            let (mut k0, mut l0, mut k1, mut l1) = (0.0, 0.0, 0.0, 0.0);
+            let (mut g, mut lg) = (0.0, 0.0);
+            for (k, d) in map.iter().enumerate() {
+                if let Some(j) = *d {
+                    exact_add(&mut k0, &mut l0, b0[k], x[j]);
+                    exact_add(&mut k1, &mut l1, b1[k], x[j]);
+                    exact_add(&mut g, &mut lg, rows.shear[k], x[j]);
+                }
+            }
+            *o = [k0 + l0, k1 + l1, g + lg];
+        }
+    }
+
+    /// xᵀ K y from the `strains` of x and y (the bilinear `stiffness_form`): ∫ EI κₓκᵧ dx
+    /// (+ ∫ κGA γₓγᵧ dx) plus the support springs. The product K y of the element matrices,
+    /// even summed exactly, is off by about ε (L/h)² on smooth y (their entries are rounded):
+    /// 2e-6 at 100,000 elements on 100 m, which mixed the Ritz vectors of neighbouring modes
+    /// by 1.5e-7 in the subspace iteration's projection.
+    pub fn strain_product(&self, x: &[f64], sx: &[[f64; 3]], y: &[f64], sy: &[[f64; 3]]) -> f64 {
+        let mut sum = 0.0;
+        for ((a, b), rows) in sx.iter().zip(sy).zip(&self.energy) {
+            sum +=
+                rows.ei_h * (a[0] * b[0] + 0.5 * (a[0] * b[1] + a[1] * b[0]) + a[1] * b[1]) / 3.0;
+            if rows.kga_h != 0.0 {
+                sum += rows.kga_h * a[2] * b[2];
+            }
+        }
+        for &(d, s) in &self.springs {
+            sum += s * x[d] * y[d];
+        }
+        sum
+    }
+
+    /// The number of elements (the length of a `strains` record).
+    pub fn element_count(&self) -> usize {
+        self.elements.len()
+    }
+
     fn accumulate(&mut self, x: &[f64], b: Option<&[f64]>, out: &mut [f64]) {
         let sign = if b.is_some() { -1.0 } else { 1.0 };
         match b {

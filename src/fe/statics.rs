@@ -140,7 +140,7 @@ impl<'a> StaticSolver<'a> {
         if let Some(m) = mesh.too_fine() {
             return Err(VbiError::Numerical(m));
         }
-        if mesh.span_over_element() > SHIFTED_ABOVE * (1.0 + 1e-9) {
+        if is_shifted(mesh) {
             return Self::shifted(mesh, sys);
         }
         // a failure below that is named by its cause: a Timoshenko shear rigidity far too
@@ -241,7 +241,7 @@ impl<'a> StaticSolver<'a> {
         for x in mesh.span_midpoints() {
             add_point_load(mesh, sys, x, -1.0, &mut f);
         }
-        let mut sigma = SHIFT_MARGIN * f64::EPSILON * largest_diagonal_ratio(sys);
+        let mut sigma = preconditioner_shift(sys);
         let mut last = String::new();
         for _ in 0..SHIFT_TRIES {
             let vals = sys.combine(&[(1.0, &sys.k), (sigma, &sys.m)]);
@@ -514,6 +514,17 @@ fn max_abs(v: &[f64]) -> f64 {
 
 /// max Kᵢᵢ/Mᵢᵢ over the free DOFs with mass (1/s²): 420 EI/(ρh⁴) on a Hermite beam's
 /// rotations, the scale of the factor's round-off per unit mass.
+/// Whether the mesh is past `SHIFTED_ABOVE`: K's own factor does not precondition its solves
+/// (the static ones here, the modal ones in `fe::modes`), the factor of K + σM does.
+pub fn is_shifted(mesh: &Mesh) -> bool {
+    mesh.span_over_element() > SHIFTED_ABOVE * (1.0 + 1e-9)
+}
+
+/// The first σ of the shifted preconditioner K + σM: `SHIFT_MARGIN` ε max Kᵢᵢ/Mᵢᵢ.
+pub fn preconditioner_shift(sys: &BridgeSystem) -> f64 {
+    SHIFT_MARGIN * f64::EPSILON * largest_diagonal_ratio(sys)
+}
+
 fn largest_diagonal_ratio(sys: &BridgeSystem) -> f64 {
     (0..sys.size())
         .map(|i| {

@@ -18,6 +18,7 @@
 mod cluster;
 mod dense;
 mod lanczos;
+mod refined_solve;
 mod shifted_factor;
 pub mod sturm;
 mod subspace;
@@ -111,6 +112,12 @@ pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Mod
         // certify a slice (a cluster of hundreds of nearly equal frequencies, e.g. 200 equal
         // spans: its Krylov space finds the cluster's modes too slowly); both are certified by
         // the same Sturm counts
+        // past `SHIFTED_ABOVE` the factors of K − σM are wrong on the slow modes and
+        // Lanczos' refined solves cannot converge: the subspace iteration, whose solves are
+        // preconditioned by the shifted factor (`refined_solve`)
+        if crate::fe::statics::is_shifted(mesh) {
+            return subspace(sys, mesh, params, None);
+        }
         return match lanczos::lanczos(sys, mesh, params) {
             Some(Ok(m)) => Ok(m),
             Some(Err(_)) | None => subspace(sys, mesh, params, None),

@@ -3,10 +3,11 @@
 //! Rayleigh quotient with ∫EI(w″)² summed exactly (see `fe::modes`).
 
 use super::cluster::{block_size, plan};
+use super::refined_solve::RefinedSolve;
 use super::{ModeParams, Modes};
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
-use crate::fe::factor::{factor_bridge, SpdFactor, BLOCK_COLUMNS};
+use crate::fe::factor::BLOCK_COLUMNS;
 use crate::fe::residual::ShiftedOperator;
 use crate::model::mesh::Mesh;
 use nalgebra::DMatrix;
@@ -31,12 +32,7 @@ pub(super) fn subspace(
     // just below a cluster of the lowest eigenvalues, with a block to match (`cluster`).
     let plan = plan(sys, mesh, p, params);
     let (q, sigma) = (plan.q, plan.sigma);
-    let a = sys.combine(&[(1.0, &sys.k), (sigma, &sys.m)]);
-    let mut factor = factor_bridge(mesh, sys, &a, BLOCK_COLUMNS, "modal analysis: K + σM")
-        .map_err(|e| match mesh.shear_limited().or_else(|| mesh.too_fine()) {
-            Some(m) => VbiError::Numerical(format!("modal analysis: {m}")),
-            None => e,
-        })?;
+    let mut solver = RefinedSolve::new(sys, mesh, sigma, BLOCK_COLUMNS)?;
     let mut op = ShiftedOperator::new(sys, mesh, sigma);
 
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
@@ -48,11 +44,10 @@ pub(super) fn subspace(
     let mut y = vec![0.0; n * q];
     let mut mx = vec![0.0; n * q];
     let mut my = vec![0.0; n];
-    let mut w = Refine {
-        r: vec![0.0; n],
-        z: vec![0.0; n],
-        p: vec![0.0; n],
-        ap: vec![0.0; n],
+    let mut strains = if solver.shifted() {
+        vec![[0.0; 3]; q * op.element_count()]
+    } else {
+        Vec::new()
     };
     let mut prev = vec![f64::INFINITY; p];
     let mut rq = vec![0.0; p];
@@ -67,19 +62,25 @@ pub(super) fn subspace(
             sys.matvec(&sys.m, &x[j * n..(j + 1) * n], &mut y[j * n..(j + 1) * n]);
         }
         x.copy_from_slice(&y);
-        factor.solve_in_place(&mut x, q);
+        solver.first_solve(&mut x, q);
         for j in 0..q {
             let c = j * n..(j + 1) * n;
-            refine(&mut factor, &mut op, &y[c.clone()], &mut x[c], &mut w, mesh)?;
+            solver.refine(&mut op, &y[c.clone()], &mut x[c])?;
         }
         // An M-orthonormal basis of span X̄: the columns of X̄ differ in size by up to
         // (λ_q/λ_1)ⁿ, so their raw Gram matrix would not be positive definite in floating point.
         m_orthonormalize(sys, &mut x, &mut mx, q, &mut rng);
-        // projections K̂ = X̄ᵀ(K + σM)X̄ (the products exact), M̂ = X̄ᵀ M X̄ (≈ I)
-        for j in 0..q {
-            op.apply(&x[j * n..(j + 1) * n], &mut y[j * n..(j + 1) * n]);
-        }
-        let (kh, mh) = (project(&x, &y, n, true), project(&x, &mx, n, false));
+        // projections K̂ = X̄ᵀ(K + σM)X̄ (the products exact), M̂ = X̄ᵀ M X̄ (≈ I); past
+        // `SHIFTED_ABOVE` K̂ from the strains (`ShiftedOperator::strain_product`)
+        let kh = if solver.shifted() {
+            strain_projection(&op, &x, &mx, n, sigma, &mut strains)
+        } else {
+            for j in 0..q {
+                op.apply(&x[j * n..(j + 1) * n], &mut y[j * n..(j + 1) * n]);
+            }
+            project(&x, &y, n, true)
+        };
+        let mh = project(&x, &mx, n, false);
         let (_, vecs) = generalized_eigen(&kh, &mh)?;
         // X = X̄ Q (M-orthonormal Ritz vectors)
         rotate(&x, &vecs, n, &mut y);
@@ -144,6 +145,35 @@ fn project(x: &[f64], y: &[f64], n: usize, symmetrise: bool) -> DMatrix<f64> {
     p
 }
 
+/// X̄ᵀ(K + σM)X̄ with xᵢᵀKxⱼ from the columns' strains, summed exactly, and M X̄ in `mx`;
+/// `strains` holds one record of the elements per column.
+fn strain_projection(
+    op: &ShiftedOperator,
+    x: &[f64],
+    mx: &[f64],
+    n: usize,
+    sigma: f64,
+    strains: &mut [[f64; 3]],
+) -> DMatrix<f64> {
+    let ne = op.element_count();
+    let q = x.len() / n;
+    for (col, s) in x.chunks_exact(n).zip(strains.chunks_exact_mut(ne)) {
+        op.strains(col, s);
+    }
+    let mut p = DMatrix::<f64>::zeros(q, q);
+    for i in 0..q {
+        let (xi, si) = (&x[i * n..(i + 1) * n], &strains[i * ne..(i + 1) * ne]);
+        for j in 0..=i {
+            let (xj, sj) = (&x[j * n..(j + 1) * n], &strains[j * ne..(j + 1) * ne]);
+            let mass = 0.5 * (dot(xi, &mx[j * n..(j + 1) * n]) + dot(xj, &mx[i * n..(i + 1) * n]));
+            let pij = op.strain_product(xi, si, xj, sj) + sigma * mass;
+            p[(i, j)] = pij;
+            p[(j, i)] = pij;
+        }
+    }
+    p
+}
+
 /// `out` = X̄ Q for the q columns (length n) of `x`.
 fn rotate(x: &[f64], vecs: &DMatrix<f64>, n: usize, out: &mut [f64]) {
     let q = vecs.ncols();
@@ -159,88 +189,6 @@ fn rotate(x: &[f64], vecs: &DMatrix<f64>, n: usize, out: &mut [f64]) {
             }
         }
     }
-}
-
-/// Relative energy error `rᵀA⁻¹r / xᵀAx` at which a shift-invert solve counts as exact; the
-/// Rayleigh quotient of the solution is off by about as much.
-const SOLVE_TOLERANCE: f64 = 1e-14;
-/// The largest relative energy error accepted when the refinement stalls (it cannot go below
-/// the rounding of the solution to doubles, about ε²(L/h)⁴: 1e-13 at 50,000 elements a span).
-const SOLVE_ACCEPT: f64 = 1e-10;
-/// Conjugate-gradient steps allowed per solve.
-const SOLVE_STEPS: usize = 60;
-
-/// Scratch of `refine`.
-struct Refine {
-    r: Vec<f64>,
-    z: Vec<f64>,
-    p: Vec<f64>,
-    ap: Vec<f64>,
-}
-
-/// Make `x` (the plain Cholesky solution of A x = b) the solution of the exact A x = b: conjugate
-/// gradients preconditioned by the Cholesky factor of the rounded A, with the products A p
-/// formed exactly (`ShiftedOperator`). On coarse meshes the first residual already passes; on
-/// fine ones (the rounded A is wrong in its digits beyond ε(L/h)³) a few steps are needed.
-fn refine(
-    factor: &mut SpdFactor,
-    op: &mut ShiftedOperator,
-    b: &[f64],
-    x: &mut [f64],
-    w: &mut Refine,
-    mesh: &Mesh,
-) -> Result<()> {
-    let energy = dot(x, b);
-    if energy == 0.0 {
-        return Ok(());
-    }
-    op.residual(x, b, &mut w.r);
-    w.z.copy_from_slice(&w.r);
-    factor.solve_in_place(&mut w.z, 1);
-    let mut rz = dot(&w.r, &w.z);
-    if rz <= SOLVE_TOLERANCE * energy {
-        return Ok(());
-    }
-    w.p.copy_from_slice(&w.z);
-    for _ in 0..SOLVE_STEPS {
-        op.apply(&w.p, &mut w.ap);
-        let pap = dot(&w.p, &w.ap);
-        if pap.is_nan() || pap <= 0.0 {
-            break;
-        }
-        let alpha = rz / pap;
-        for i in 0..x.len() {
-            x[i] += alpha * w.p[i];
-            w.r[i] -= alpha * w.ap[i];
-        }
-        w.z.copy_from_slice(&w.r);
-        factor.solve_in_place(&mut w.z, 1);
-        let next = dot(&w.r, &w.z);
-        if next <= SOLVE_TOLERANCE * energy {
-            break;
-        }
-        let beta = next / rz;
-        rz = next;
-        for i in 0..x.len() {
-            w.p[i] = w.z[i] + beta * w.p[i];
-        }
-    }
-    // the recurrence's residual drifts: judge the result by the true one
-    op.residual(x, b, &mut w.r);
-    w.z.copy_from_slice(&w.r);
-    factor.solve_in_place(&mut w.z, 1);
-    let err = dot(&w.r, &w.z) / energy;
-    if err <= SOLVE_ACCEPT {
-        return Ok(());
-    }
-    if let Some(m) = mesh.shear_limited() {
-        return Err(VbiError::Numerical(format!("modal analysis: {m}")));
-    }
-    let (h, l) = (mesh.shortest_element(), mesh.length());
-    Err(VbiError::Numerical(format!(
-        "modal analysis: the mesh is too fine for double precision: K's entries grow as EI/h³ (h = {h:.3e} m over L = {l} m, conditioning ~(L/h)⁴ = {:.1e}), and the shift-invert solves stay {err:.1e} off in energy after {SOLVE_STEPS} refinement steps; use fewer elements (the frequencies converge as h⁴, so a few thousand per span are exact to 1e-12)",
-        (l / h).powi(4)
-    )))
 }
 
 /// M-orthonormalise the `q` columns of `x` in place (classical Gram–Schmidt, twice), leaving
