@@ -165,7 +165,7 @@ impl<'a> QuasiStatic<'a> {
                 Lines::Table(l)
             }
             None => Lines::Solve(Box::new(PerStep {
-                solver: StaticSolver::new(mesh, sys)?,
+                solver: StaticSolver::new(mesh, sys)?.deflated_if_shifted()?,
                 recovery: Recovery::new(mesh, sys),
                 f: vec![0.0; n],
                 u: vec![0.0; n + 1],

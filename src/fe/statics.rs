@@ -276,6 +276,27 @@ impl<'a> StaticSolver<'a> {
         )))
     }
 
+    /// For many refinements from nearby solutions (the quasi-static instants): past
+    /// `SHIFTED_ABOVE`, the shifted factor corrected on the slow modes its shift hides
+    /// (`deflation.rs`; `Refinement::Deflated` when that brings its error to
+    /// `DEFLATED_UP_TO`). Measured at 100,000 elements on the seed span: 64 directions, a
+    /// first-solve error of 3.5e-8 against about 1, 0.071 s an instant against 0.143 s, for
+    /// about 11 s of set-up. Other solvers are returned as they are.
+    pub fn deflated_if_shifted(mut self) -> Result<StaticSolver<'a>> {
+        if self.refinement != Refinement::Shifted {
+            return Ok(self);
+        }
+        let (mesh, sys) = (self.mesh, self.sys);
+        let mut f = vec![0.0; sys.size()];
+        for x in mesh.span_midpoints() {
+            add_point_load(mesh, sys, x, -1.0, &mut f);
+        }
+        let mut u = vec![0.0; f.len()];
+        self.solve(&f, &mut u)?;
+        self.choose_deflation(&f, &u)?;
+        Ok(self)
+    }
+
     /// Solve K u = f into `u`, refined until the correction is below 1e-15 of |u|.
     pub fn solve(&mut self, f: &[f64], u: &mut [f64]) -> Result<()> {
         u.copy_from_slice(f);
