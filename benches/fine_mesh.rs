@@ -1,25 +1,20 @@
 //! Criterion benchmarks of fine meshes (issue 27): the seed half-car crossing as `vbi simulate`
 //! runs it (the crossing, then the quasi-static pass for the DAFs) at 1,000, 10,000 and 100,000
 //! elements, at 720 km/h (516 steps) so that a sample is seconds, not a minute (at 100,000 a
-//! sample is minutes: `-- --test` runs each once). Figures in benches/README.md, "Fine meshes
-//! (issue 27)" and "Fine meshes, third pass".
+//! sample is two minutes: `-- --test` runs each once). Figures in benches/README.md, "Fine
+//! meshes (issue 27)", "Fine meshes, third pass" and "fourth pass".
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use vbi::{Case, CaseSource, Method, SEED_CASE};
 
-/// The embedded seed case with `elements` per span at 720 km/h; at 100,000 without the
-/// deck-acceleration cut-off, whose modal solve refuses that mesh (benches/README.md, "Fine
-/// meshes, third pass").
+/// The embedded seed case with `elements` per span at 720 km/h.
 fn seed_case(elements: usize) -> Case {
-    let mut text = SEED_CASE
+    let text = SEED_CASE
         .replace(
             "elements_per_span = 100",
             &format!("elements_per_span = {elements}"),
         )
         .replace("speed_kmh = 72.0", "speed_kmh = 720.0");
-    if elements >= 100_000 {
-        text = text.replace("[run]", "[run]\nacceleration_cutoff_hz = \"none\"");
-    }
     Case::parse(&text, CaseSource::Embedded).expect("the seed case with another mesh is valid")
 }
 

@@ -257,3 +257,33 @@ fn the_lowest_modes_on_100000_elements_are_the_closed_form() {
         );
     }
 }
+
+/// The deck-acceleration cut-off's modes on 100,000 elements (`modes::up_to_hz`, as `vbi
+/// simulate` asks for them): every mode up to 2 Hz and no more, f₁–f₃ = 0.21, 0.84, 1.90 Hz
+/// (f₄ = 3.37 Hz), each at the closed form.
+#[test]
+fn the_cutoff_modes_on_100000_elements_are_those_below_it() {
+    let mesh = samples::seed_mesh(N);
+    let sys = BridgeSystem::assemble(&mesh);
+    let solve = |count| {
+        let p = vbi::ModeParams {
+            count,
+            ..Default::default()
+        };
+        vbi::modes::solve(&sys, &mesh, &p)
+    };
+    let (modes, below) = vbi::modes::up_to_hz(&sys, 2.0, solve).unwrap();
+    eprintln!("{} modes solved, {below} below 2 Hz", modes.omega2.len());
+    assert_eq!(below, 3);
+    for k in 0..below {
+        let wave = (k + 1) as f64 * std::f64::consts::PI / L;
+        let closed = wave * wave * (EI / RHO).sqrt() / (2.0 * std::f64::consts::PI);
+        let f = modes.frequency_hz(k);
+        assert!(
+            (f / closed - 1.0).abs() < 1e-11,
+            "mode {}: {f} vs {closed}",
+            k + 1
+        );
+    }
+    assert!(modes.frequency_hz(below) > 2.0);
+}

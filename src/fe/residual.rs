@@ -127,22 +127,10 @@ impl<'a> ShiftedOperator<'a> {
     /// (1.7e-8 relative at 20,000 elements), the curvatures only to that of N'' (ε L/h).
     pub fn stiffness_form(&self, x: &[f64]) -> f64 {
         let mut sum = 0.0;
-        for (e, (_, map)) in self.elements.iter().enumerate() {
-            let rows = &self.energy[e];
-            let [b0, b1] = rows.curvature;
-            let (mut k0, mut l0, mut k1, mut l1) = (0.0, 0.0, 0.0, 0.0);
-            let (mut g, mut lg) = (0.0, 0.0);
-            for (k, d) in map.iter().enumerate() {
-                if let Some(j) = *d {
-                    exact_add(&mut k0, &mut l0, b0[k], x[j]);
-                    exact_add(&mut k1, &mut l1, b1[k], x[j]);
-                    exact_add(&mut g, &mut lg, rows.shear[k], x[j]);
-                }
-            }
-            let (k0, k1) = (k0 + l0, k1 + l1);
+        for (e, rows) in self.energy.iter().enumerate() {
+            let [k0, k1, g] = self.element_strains(e, x);
             sum += rows.ei_h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0;
             if rows.kga_h != 0.0 {
-                let g = g + lg;
                 sum += rows.kga_h * g * g;
             }
         }
@@ -152,21 +140,27 @@ impl<'a> ShiftedOperator<'a> {
         sum
     }
 
+    /// Element `e`'s end curvatures and shear strain of `x` (κ₀, κ₁, γ), each summed exactly.
+    fn element_strains(&self, e: usize, x: &[f64]) -> [f64; 3] {
+        let (rows, map) = (&self.energy[e], &self.elements[e].1);
+        let [b0, b1] = rows.curvature;
+        let (mut k0, mut l0, mut k1, mut l1) = (0.0, 0.0, 0.0, 0.0);
+        let (mut g, mut lg) = (0.0, 0.0);
+        for (k, d) in map.iter().enumerate() {
+            if let Some(j) = *d {
+                exact_add(&mut k0, &mut l0, b0[k], x[j]);
+                exact_add(&mut k1, &mut l1, b1[k], x[j]);
+                exact_add(&mut g, &mut lg, rows.shear[k], x[j]);
+            }
+        }
+        [k0 + l0, k1 + l1, g + lg]
+    }
+
     /// Each element's end curvatures and shear strain of `x` (κ₀, κ₁, γ), each summed exactly
     /// as in `stiffness_form`, into `out` (one entry per element).
     pub fn strains(&self, x: &[f64], out: &mut [[f64; 3]]) {
-        for (((_, map), rows), o) in self.elements.iter().zip(&self.energy).zip(out.iter_mut()) {
-            let [b0, b1] = rows.curvature;
-            let (mut k0, mut l0, mut k1, mut l1) = (0.0, 0.0, 0.0, 0.0);
-            let (mut g, mut lg) = (0.0, 0.0);
-            for (k, d) in map.iter().enumerate() {
-                if let Some(j) = *d {
-                    exact_add(&mut k0, &mut l0, b0[k], x[j]);
-                    exact_add(&mut k1, &mut l1, b1[k], x[j]);
-                    exact_add(&mut g, &mut lg, rows.shear[k], x[j]);
-                }
-            }
-            *o = [k0 + l0, k1 + l1, g + lg];
+        for (e, o) in out.iter_mut().enumerate().take(self.elements.len()) {
+            *o = self.element_strains(e, x);
         }
     }
 
@@ -315,6 +309,18 @@ mod tests {
             .iter()
             .zip(&kx)
             .all(|(a, b)| (a - b).abs() < 1e-12 * big));
+        // the bilinear form: the quadratic one on the diagonal, xᵀKy of the assembled K off it
+        let ne = mesh.element_count();
+        let (mut sx, mut sy) = (vec![[0.0; 3]; ne], vec![[0.0; 3]; ne]);
+        let y: Vec<f64> = (0..n).map(|i| (1.3 * i as f64).cos()).collect();
+        op.strains(&x, &mut sx);
+        op.strains(&y, &mut sy);
+        assert_eq!(op.strain_product(&x, &sx, &x, &sx), op.stiffness_form(&x));
+        sys.matvec(&sys.k, &y, &mut kx);
+        let want_xy: f64 = x.iter().zip(&kx).map(|(a, b)| a * b).sum();
+        let xy = op.strain_product(&x, &sx, &y, &sy);
+        assert!((xy / want_xy - 1.0).abs() < 1e-12, "{xy} vs {want_xy}");
+        assert!((op.strain_product(&y, &sy, &x, &sx) / xy - 1.0).abs() < 1e-15);
         // without the shear term the form would be smaller by ∫κGA γ² dx
         let eb_part: f64 = (0..mesh.element_count())
             .map(|e| {
