@@ -14,7 +14,6 @@
 //! from the true one by about ε times the largest iterate it passed through (measured at
 //! 100,000 elements: recurrence 7e-15, true 1e-10 after one pass; 6.5e-12 after two).
 
-use super::subspace::dot;
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
 use crate::fe::factor::{factor_bridge, SpdFactor};
@@ -197,4 +196,8 @@ impl<'a> RefinedSolve<'a> {
             (l / h).powi(4)
         )))
     }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
