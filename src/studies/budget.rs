@@ -55,15 +55,30 @@ impl Estimate {
         }
     }
 
-    /// "5.2e4 steps, 120 MiB of memory, 80 MiB of output, about 3 s".
+    /// "5.2e4 steps, 120 MiB of memory, 80 MiB of output, about 3 s" (no steps named for work
+    /// without a time loop, e.g. `vbi modes`).
     pub fn describe(&self) -> String {
+        let steps = if self.steps == 0.0 {
+            String::new()
+        } else {
+            format!("{:.2e} time steps, ", self.steps)
+        };
         format!(
-            "{:.2e} time steps, {} of memory, {} of output, about {}",
-            self.steps,
+            "{steps}{} of memory, {} of output, about {}",
             bytes(self.memory),
             bytes(self.output),
             duration(self.seconds)
         )
+    }
+
+    /// What would make the run smaller: for work without time steps (an eigen-solve) only the
+    /// modes and the mesh count.
+    fn remedy(&self) -> String {
+        if self.steps == 0.0 {
+            "ask for fewer modes or use fewer elements".to_string()
+        } else {
+            format!("use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes ({ACCEL_HINT})")
+        }
     }
 
     /// `Ok(Some(warning))` above the warning limits, an error above the refusal limits unless
@@ -88,9 +103,10 @@ impl Estimate {
         if let Some(total) = physical_memory() {
             if self.memory > total || !self.memory.is_finite() {
                 return Err(VbiError::too_large(format!(
-                    "{what} needs an estimated {}, more than this machine's {} of memory: use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes ({ACCEL_HINT})",
+                    "{what} needs an estimated {}, more than this machine's {} of memory: {}",
                     self.describe(),
-                    bytes(total)
+                    bytes(total),
+                    self.remedy()
                 )));
             }
         }
@@ -102,7 +118,7 @@ impl Estimate {
                     over.join(" and ")
                 ),
                 Param::AllowLarge.on(),
-                format!(" to run it anyway, or use a larger time step, a higher speed, a shorter after_exit or fewer elements or modes ({ACCEL_HINT})")
+                format!(" to run it anyway, or {}", self.remedy())
             ]));
         }
         let warn =

@@ -70,6 +70,27 @@ fn a_large_run_is_warned_about_and_the_flag_lifts_the_limit() {
     assert!(big.check("run", true).unwrap().is_some());
 }
 
+/// An eigen-solve has no time loop: its refusal names no time steps, no time step, speed,
+/// after_exit or cut-off, only what it depends on (the modes and the mesh).
+#[test]
+fn an_eigen_solve_too_large_is_told_to_ask_for_fewer_modes() {
+    let e = eigen(200_000, 300, 3);
+    let msg = e.check("300 modes", false).unwrap_err().to_string();
+    assert!(
+        msg.contains("ask for fewer modes or use fewer elements"),
+        "{msg}"
+    );
+    for stray in ["time step", "speed", "after_exit", "acceleration_cutoff_hz"] {
+        assert!(!msg.contains(stray), "{stray}: {msg}");
+    }
+    let run = Estimate { steps: 1e6, ..e };
+    let msg = run.check("run", false).unwrap_err().to_string();
+    assert!(
+        msg.contains("1.00e6 time steps") && msg.contains("a larger time step"),
+        "{msg}"
+    );
+}
+
 #[test]
 fn sizes_read_in_plain_units() {
     assert_eq!(bytes(3.0 * MIB), "3 MiB");
