@@ -345,8 +345,8 @@ fn fine_case(d: &Path, elements: usize) -> String {
 #[test]
 fn large_eigenproblems_are_estimated_warned_about_and_refused() {
     // 20,000 DOFs: 100 modes about 40 s (measured), 300 modes several minutes: a warning
-    let e100 = vbi::budget::eigen(20_000, 100, 3);
-    let e300 = vbi::budget::eigen(20_000, 300, 3);
+    let e100 = vbi::budget::eigen(20_000, 100, 3, false);
+    let e300 = vbi::budget::eigen(20_000, 300, 3, false);
     assert!(e300.seconds > 5.0 * e100.seconds, "{e100:?} {e300:?}");
     assert!(e300.check("modes", false).unwrap().is_some());
     // 400,000 DOFs and 200 modes: refused (past the limits, or past this machine's memory),

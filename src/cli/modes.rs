@@ -103,7 +103,7 @@ fn parked(
     params.validate()?;
     let b = basis(sys, &model.mesh, &params)?;
     let nb = b.modes.omega2.len();
-    let est = vbi::budget::eigen(sys.size(), nb, 3);
+    let est = vbi::budget::eigen(sys.size(), nb, 3, vbi::statics::is_shifted(&model.mesh));
     super::check_budget(
         est,
         &format!("{nb} modes of {} DOFs", sys.size()),
@@ -209,7 +209,8 @@ impl Args {
             return parked(&case, &model, &sys, &positions, count, out, allow_large);
         }
         // Hermite beam elements (two DOFs a node) couple a DOF to the next three
-        let est = vbi::budget::eigen(sys.size(), count.min(sys.size()), 3);
+        let refined = vbi::statics::is_shifted(&model.mesh);
+        let est = vbi::budget::eigen(sys.size(), count.min(sys.size()), 3, refined);
         let what = format!("{count} modes of {} DOFs", sys.size());
         super::check_budget(est, &what, allow_large)?;
         let (modes, rows) = modes::frequency_table(&sys, &model.mesh, &params)?;

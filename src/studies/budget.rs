@@ -285,7 +285,8 @@ pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estima
                 crate::model::scenario::ModeSelection::Count(c) => c as f64,
                 crate::model::scenario::ModeSelection::UpToHz(_) => 20f64.min(dofs),
             };
-            let basis = eigen(dofs as usize, n as usize, 3);
+            let refined = crate::fe::statics::is_shifted(&sc.bridge.mesh);
+            let basis = eigen(dofs as usize, n as usize, 3, refined);
             (
                 (dofs * n * 8.0 + s.nodes * n * 24.0).max(basis.memory),
                 basis.seconds * FLOPS
@@ -373,19 +374,32 @@ fn vehicle_step_ops(s: &Shape) -> f64 {
 /// (λ_p/λ_2p)² ≈ 1/256 a sweep on a beam's λ ∝ k⁴, so 1e-12 takes about five.
 const EIGEN_ITERATIONS: f64 = 6.0;
 
+/// Operations per DOF of one refined shift-invert solve past `statics::SHIFTED_ABOVE`
+/// (`fe/modes/refined_solve.rs`: CG in passes, about 100 steps of a band solve and a product):
+/// measured at 100,000 elements, 0.3 s a solve of 200,000 DOFs at this module's 1e9 a second.
+const REFINED_SOLVE_OPS_PER_DOF: f64 = 1500.0;
+
 /// The lowest `count` modes of `n` DOFs of half-bandwidth `band` (`vbi modes`, fe-modal's
 /// basis): shift-invert subspace iteration on a block of q = max(2p, p + 8) columns (each
 /// sweep: q banded solves with their refinement, an M-orthonormalisation and two projections
 /// of n q² each, a q × q eigenproblem, the rotation), or a dense solve of n³ when the block
-/// fills more than half the space (`fe::modes`).
-pub fn eigen(n: usize, count: usize, band: usize) -> Estimate {
+/// fills more than half the space (`fe::modes`). `refined`: the mesh is past
+/// `statics::SHIFTED_ABOVE` (each solve about `REFINED_SOLVE_OPS_PER_DOF` n, and the block's
+/// element strains kept; 40 modes of 200,000 DOFs: estimated 4 min and 690 MiB, measured
+/// 141 s of CPU in 4 sweeps and 790 MiB).
+pub fn eigen(n: usize, count: usize, band: usize, refined: bool) -> Estimate {
     let (nf, p, b) = (n as f64, count as f64, band.max(1) as f64);
     let q = (2.0 * p).max(p + 8.0).min(nf);
+    let (solve, strains) = if refined {
+        (REFINED_SOLVE_OPS_PER_DOF, 12.0 * nf * q)
+    } else {
+        (30.0 * b, 0.0)
+    };
     let (ops, memory) = if 2.0 * q <= nf {
-        let sweep = 10.0 * nf * q * q + 30.0 * nf * b * q + 30.0 * q * q * q;
+        let sweep = 10.0 * nf * q * q + solve * nf * q + 30.0 * q * q * q;
         (
             EIGEN_ITERATIONS * sweep,
-            4.0 * nf * q * 8.0 + 6.0 * q * q * 8.0 + nf * b * 8.0 * 4.0,
+            4.0 * nf * q * 8.0 + 6.0 * q * q * 8.0 + nf * b * 8.0 * 4.0 + strains,
         )
     } else {
         (10.0 * nf * nf * nf, 4.0 * nf * nf * 8.0)

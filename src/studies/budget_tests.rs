@@ -74,7 +74,7 @@ fn a_large_run_is_warned_about_and_the_flag_lifts_the_limit() {
 /// after_exit or cut-off, only what it depends on (the modes and the mesh).
 #[test]
 fn an_eigen_solve_too_large_is_told_to_ask_for_fewer_modes() {
-    let e = eigen(200_000, 300, 3);
+    let e = eigen(200_000, 300, 3, true);
     let msg = e.check("300 modes", false).unwrap_err().to_string();
     assert!(
         msg.contains("ask for fewer modes or use fewer elements"),
