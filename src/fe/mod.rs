@@ -3,6 +3,7 @@
 pub mod assembly;
 pub mod band_rows;
 pub mod banded;
+pub mod conditioning;
 pub mod contact;
 pub mod coupled;
 pub mod coupling;

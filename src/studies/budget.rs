@@ -285,7 +285,7 @@ pub fn crossing(sc: &Scenario, method: Method, histories: bool) -> Result<Estima
                 crate::model::scenario::ModeSelection::Count(c) => c as f64,
                 crate::model::scenario::ModeSelection::UpToHz(_) => 20f64.min(dofs),
             };
-            let refined = crate::fe::statics::is_shifted(&sc.bridge.mesh);
+            let refined = crate::fe::conditioning::is_shifted(&sc.bridge.mesh);
             let basis = eigen(dofs as usize, n as usize, 3, refined);
             (
                 (dofs * n * 8.0 + s.nodes * n * 24.0).max(basis.memory),

@@ -57,7 +57,7 @@ pub(super) fn plan(sys: &BridgeSystem, mesh: &Mesh, p: usize, params: &ModeParam
     };
     // past `SHIFTED_ABOVE` the Sturm counts of the rounded matrices are wrong on the slow
     // modes (the factor's round-off, about ε max Kᵢᵢ/Mᵢᵢ in ω², exceeds λ₁): the default
-    if default.q >= n || crate::fe::statics::is_shifted(mesh) {
+    if default.q >= n || crate::fe::conditioning::is_shifted(mesh) {
         return default;
     }
     clustered(sys, p, params, default).unwrap_or(default)

@@ -115,7 +115,7 @@ pub fn solve(sys: &BridgeSystem, mesh: &Mesh, params: &ModeParams) -> Result<Mod
         // past `SHIFTED_ABOVE` the factors of K − σM are wrong on the slow modes and
         // Lanczos' refined solves cannot converge: the subspace iteration, whose solves are
         // preconditioned by the shifted factor (`refined_solve`)
-        if crate::fe::statics::is_shifted(mesh) {
+        if crate::fe::conditioning::is_shifted(mesh) {
             return subspace(sys, mesh, params, None);
         }
         return match lanczos::lanczos(sys, mesh, params) {

@@ -1,7 +1,7 @@
 //! The shift-invert solves of the subspace iteration, (K + σM) x = b, refined to the exact
 //! element equations by conjugate gradients preconditioned with a band factor.
 //!
-//! Up to `statics::SHIFTED_ABOVE` the factor is that of K + σM itself and the products are
+//! Up to `conditioning::SHIFTED_ABOVE` the factor is that of K + σM itself and the products are
 //! double-double on the element matrices (`residual::ShiftedOperator`); the first residual
 //! usually passes. Past it (L/h > 15,000) the rounded K + σM is wrong by more than itself on
 //! the slow modes (its first-solve error is about 1e-17 (L/h)⁴), so the preconditioner is the
@@ -16,9 +16,9 @@
 
 use crate::error::{Result, VbiError};
 use crate::fe::assembly::BridgeSystem;
+use crate::fe::conditioning;
 use crate::fe::factor::{factor_bridge, SpdFactor};
 use crate::fe::residual::ShiftedOperator;
-use crate::fe::statics;
 use crate::model::mesh::Mesh;
 
 /// Relative energy error `rᵀP⁻¹r / xᵀb` at which a solve counts as exact; the Rayleigh
@@ -45,7 +45,7 @@ pub(super) struct RefinedSolve<'a> {
     factor: SpdFactor,
     /// σ of K + σM (the operator solved; the factor's may be larger)
     sigma: f64,
-    /// past `statics::SHIFTED_ABOVE`: shifted factor, deformation-form products
+    /// past `conditioning::SHIFTED_ABOVE`: shifted factor, deformation-form products
     shifted: bool,
     r: Vec<f64>,
     z: Vec<f64>,
@@ -63,9 +63,9 @@ impl<'a> RefinedSolve<'a> {
         sigma: f64,
         cols: usize,
     ) -> Result<RefinedSolve<'a>> {
-        let shifted = statics::is_shifted(mesh);
+        let shifted = conditioning::is_shifted(mesh);
         let factor_sigma = if shifted {
-            sigma.max(statics::preconditioner_shift(sys))
+            sigma.max(conditioning::preconditioner_shift(sys))
         } else {
             sigma
         };
@@ -94,7 +94,7 @@ impl<'a> RefinedSolve<'a> {
         })
     }
 
-    /// Past `statics::SHIFTED_ABOVE` (the shifted factor, deformation-form products).
+    /// Past `conditioning::SHIFTED_ABOVE` (the shifted factor, deformation-form products).
     pub fn shifted(&self) -> bool {
         self.shifted
     }
